@@ -1,0 +1,153 @@
+"""Continuity equation and the weakly compressible equation of state.
+
+    drho_a/dt = sum_b m_b (u_a - u_b) . grad_a W_ab          ("mass" form, the seed's)
+             or rho_a sum_b V_b (u_a - u_b) . grad_a W_ab     ("volume" form)
+             + delta h c_a sum_b V_b 2 (rho_a - rho_b - rho^H_ab) r_ab.grad_a W_ab/(r^2 + eta)
+    p = c^2 (rho - rho_r) + p_r
+
+The second line is the delta-SPH density diffusion of Molteni & Colagrossi (2009) with the
+hydrostatic correction rho^H_ab = rho_0 g.r_ab/c^2 (Fourtakis et al.), between fluid
+particles of one phase; delta = 0 switches it off.
+"""
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+from numba import njit, prange
+from pydantic import Field as F
+
+from sphkit.api import Field, PhaseProperty, Physics, PluginConfig, hookimpl
+
+
+class ContinuityConfig(PluginConfig):
+    form: Literal["mass", "volume"] = F("mass", description="mass: the seed's sum m_b u_ab.gradW; volume: rho_a sum V_b u_ab.gradW")
+    delta: float = F(0.1, ge=0.0, le=1.0, description="delta-SPH density diffusion coefficient (0: off)")
+    sound_speed_factor: float = F(10.0, ge=1.0, le=100.0,
+                                  description="auto sound speed c = factor x reference speed")
+    eta: float = F(0.01, gt=0.0, le=0.1, description="regulariser eta / h^2")
+
+
+@njit(parallel=True, cache=True)
+def equation_of_state(rho, phase, mobile, c, rho0, p_r, p):
+    for i in prange(rho.size):
+        k = phase[i]
+        p[i] = c[k] * c[k] * (rho[i] - rho0[k]) + p_r[k]
+
+
+@njit(parallel=True, cache=True)
+def continuity_rates(offsets, idx, rij, r, f, u, m, rho, phase, mobile, c, rho0, g,
+                     volume_form, delta, h, eta2, drho):
+    n, dim = u.shape
+    for a in prange(n):
+        if not mobile[a]:
+            continue
+        acc = 0.0
+        diff = 0.0
+        ka = phase[a]
+        for k in range(offsets[a], offsets[a + 1]):
+            b = idx[k]
+            dot = 0.0
+            for d in range(dim):
+                dot += (u[a, d] - u[b, d]) * rij[k, d]
+            if volume_form:
+                acc += rho[a] * m[b] / rho[b] * dot * f[k]
+            else:
+                acc += m[b] * dot * f[k]
+            if delta > 0.0 and mobile[b] and phase[b] == ka:
+                gr = 0.0
+                for d in range(dim):
+                    gr += g[d] * rij[k, d]
+                drho_ab = rho[a] - rho[b] - rho0[ka] * gr / (c[ka] * c[ka])
+                r2 = r[k] * r[k]
+                diff += 2.0 * drho_ab * f[k] * r2 / (r2 + eta2) * m[b] / rho[b]
+        drho[a] = acc + delta * h * c[ka] * diff
+
+
+class Continuity(Physics):
+    name = "continuity"
+    stage = "density"
+    summary = "density from the continuity equation; pressure from p = c^2 (rho - rho_r) + p_r"
+    Config = ContinuityConfig
+    phase_properties = {
+        "sound_speed": PhaseProperty(None, "artificial sound speed c [m/s]; default: auto", ge=0.0),
+        "p_background": PhaseProperty(0.0, "background pressure p_r [Pa]"),
+    }
+
+    @classmethod
+    def needed(cls, scene, config):
+        if scene.n_fluid:
+            return True, f"the scene has {scene.n_fluid} fluid particles"
+        return False, "no fluid in the scene"
+
+    def fields(self, scene):
+        return [Field("rho", integrated=True, doc="density [kg/m^3]"),
+                Field("p", doc="pressure [Pa]")]
+
+    def reference_speed(self, scene) -> float:
+        """Largest speed the flow can reach: initial speed or free fall over the fluid height."""
+        g = float(np.linalg.norm(scene.gravity))
+        height = 0.0
+        if g > 0:
+            axis = int(np.argmax(np.abs(scene.gravity)))
+            height = float(scene.fluid_extent[axis])
+        return max(scene.max_speed, np.sqrt(2.0 * g * height))
+
+    def sound_speeds(self, scene) -> dict[str, float]:
+        u_ref = self.reference_speed(scene)
+        out = {}
+        for name, props in scene.phases.items():
+            c = props.get("sound_speed")
+            if c is None:
+                if u_ref <= 0:
+                    raise ValueError(f"phases.{name}.sound_speed: cannot choose it automatically "
+                                     "(nothing moves and there is no gravity); set it in the case")
+                c = self.config.sound_speed_factor * u_ref
+            out[name] = float(c)
+        return out
+
+    def plan_notes(self, scene):
+        u_ref = self.reference_speed(scene)
+        cs = ", ".join(f"{k} {v:.4g} m/s" for k, v in self.sound_speeds(scene).items())
+        return [f"sound speed: {cs} (reference speed {u_ref:.3g} m/s, "
+                f"factor {self.config.sound_speed_factor:g}, unless set per phase)"]
+
+    def dt_estimate(self, scene):
+        c = max(self.sound_speeds(scene).values())
+        return 0.25 * scene.h / (c + self.reference_speed(scene))
+
+    def setup(self, sim):
+        cs = self.sound_speeds(sim.scene)
+        sim.phases["c"] = [cs[p] for p in sim.phases.names]
+        sim.phases["p_r"] = np.nan_to_num(sim.phases["p_background"])
+        P = sim.particles
+        p0 = sim.scene.values("p")
+        if p0 is not None:  # bodies gave an initial pressure: start at the matching density
+            given = ~np.isnan(p0)
+            k = P["phase"][given]
+            c = sim.phases["c"][k]
+            P["rho"][given] = sim.phases["rho0"][k] + (p0[given] - sim.phases["p_r"][k]) / c ** 2
+        self._eos(sim)
+
+    def _eos(self, sim):
+        P = sim.particles
+        equation_of_state(P["rho"], P["phase"], P["mobile"], sim.phases["c"],
+                          sim.phases["rho0"], sim.phases["p_r"], P["p"])
+
+    def prepare(self, sim):
+        self._eos(sim)
+
+    def rates(self, sim):
+        P, nb, cfg = sim.particles, sim.nbrs, self.config
+        continuity_rates(nb.offsets, nb.idx, nb.rij, nb.r, nb.f, P["u"], P["m"], P["rho"],
+                         P["phase"], P["mobile"], sim.phases["c"], sim.phases["rho0"],
+                         sim.gravity, cfg.form == "volume", cfg.delta, sim.h,
+                         cfg.eta * sim.h ** 2, P.rate("rho"))
+
+    def dt_limit(self, sim):
+        return 0.25 * sim.h / (float(np.max(sim.phases["c"])) + sim.max_speed)
+
+
+@hookimpl
+def sphkit_physics():
+    return [Continuity]

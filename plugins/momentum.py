@@ -1,0 +1,131 @@
+"""Momentum equation: pressure, Monaghan artificial viscosity, laminar viscosity, gravity.
+
+    du_a/dt = g - sum_b m_b (P_ab + Pi_ab) grad_a W_ab
+              + sum_b m_b (mu_a + mu_b) r_ab.grad_a W_ab / (rho_a rho_b (r_ab^2 + eta)) u_ab
+
+P_ab is (p_a + p_b)/(rho_a rho_b) in the seed's form, p_a/rho_a^2 + p_b/rho_b^2 in
+Monaghan's, and in the tensile-instability-control form (Sun et al. 2018) the seed's form
+where p_a >= 0 and (p_b - p_a)/(rho_a rho_b) where p_a < 0. The viscous term is Morris et
+al. (1997). Pi_ab = -alpha c_ab h u_ab.r_ab / (rho_ab (r^2 + eta)) on approach (Monaghan 1992).
+Fixed particles present the velocity in the field `u_bc` (if a wall plugin provides it) to
+the viscous term, so walls can be no-slip.
+"""
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+from numba import njit, prange
+from pydantic import Field as F
+
+from sphkit.api import Field, PhaseProperty, Physics, PluginConfig, hookimpl
+
+FORMS = {"seed": 0, "monaghan": 1, "tic": 2}
+
+
+class MomentumConfig(PluginConfig):
+    pressure_form: Literal["seed", "monaghan", "tic"] = F(
+        "seed", description="pressure term: seed (p_a+p_b)/(rho_a rho_b), monaghan, or tic")
+    alpha: float = F(0.0, ge=0.0, le=2.0, description="Monaghan artificial viscosity alpha")
+    eta: float = F(0.01, gt=0.0, le=0.1, description="regulariser eta / h^2")
+
+
+@njit(parallel=True, cache=True)
+def momentum_rates(offsets, idx, rij, r, f, u, u_visc, m, rho, p, phase, mobile, mu, c, g,
+                   form, alpha, h, eta2, du):
+    n, dim = u.shape
+    for a in prange(n):
+        if not mobile[a]:
+            continue
+        ka = phase[a]
+        acc = np.zeros(3)
+        for k in range(offsets[a], offsets[a + 1]):
+            b = idx[k]
+            kb = phase[b]
+            rr = rho[a] * rho[b]
+            if form == 1:
+                pab = p[a] / (rho[a] * rho[a]) + p[b] / (rho[b] * rho[b])
+            elif form == 2 and p[a] < 0.0:
+                pab = (p[b] - p[a]) / rr
+            else:
+                pab = (p[a] + p[b]) / rr
+            r2 = r[k] * r[k]
+            udotr = 0.0
+            for d in range(dim):
+                udotr += (u[a, d] - u[b, d]) * rij[k, d]
+            pi_ab = 0.0
+            if alpha > 0.0 and udotr < 0.0:
+                mu_ab = h * udotr / (r2 + eta2)
+                pi_ab = -alpha * 0.5 * (c[ka] + c[kb]) * mu_ab / (0.5 * (rho[a] + rho[b]))
+            visc = m[b] * (mu[ka] + mu[kb]) * f[k] * r2 / (rr * (r2 + eta2))
+            fp = -m[b] * (pab + pi_ab) * f[k]
+            for d in range(dim):
+                acc[d] += fp * rij[k, d] + visc * (u[a, d] - u_visc[b, d])
+        for d in range(dim):
+            du[a, d] = g[d] + acc[d]
+
+
+@njit(parallel=True, cache=True)
+def max_norm(v, mobile):
+    n, dim = v.shape
+    m2 = 0.0
+    for i in prange(n):
+        s = 0.0
+        for d in range(dim):
+            s += v[i, d] * v[i, d]
+        m2 = max(m2, s if mobile[i] else 0.0)
+    return np.sqrt(m2)
+
+
+class Momentum(Physics):
+    name = "momentum"
+    stage = "forces"
+    summary = "pressure gradient, artificial and laminar viscosity, gravity"
+    Config = MomentumConfig
+    phase_properties = {"mu": PhaseProperty(0.0, "dynamic viscosity mu [Pa s]", ge=0.0)}
+
+    @classmethod
+    def needed(cls, scene, config):
+        if scene.n_fluid:
+            return True, "the scene has fluid that moves"
+        return False, "no fluid in the scene"
+
+    def fields(self, scene):
+        return [Field("u", components="dim", integrated=True, doc="velocity [m/s]"),
+                Field("p", doc="pressure [Pa]")]
+
+    def _nu_max(self, phases) -> float:
+        return max((props.get("mu") or 0.0) / props["rho0"] for props in phases.values())
+
+    def dt_estimate(self, scene):
+        nu = self._nu_max(scene.phases)
+        return 0.125 * scene.h ** 2 / nu if nu > 0 else None
+
+    def setup(self, sim):
+        self.mu = np.nan_to_num(sim.phases["mu"])
+        self.nu_max = self._nu_max(sim.scene.phases)
+        self.form = FORMS[self.config.pressure_form]
+
+    def rates(self, sim):
+        P, nb = sim.particles, sim.nbrs
+        u_visc = P["u_bc"] if "u_bc" in P else P["u"]
+        c = sim.phases["c"] if "c" in sim.phases else np.zeros(len(sim.phases.names))
+        momentum_rates(nb.offsets, nb.idx, nb.rij, nb.r, nb.f, P["u"], u_visc, P["m"],
+                       P["rho"], P["p"], P["phase"], P["mobile"], self.mu, c, sim.gravity,
+                       self.form, self.config.alpha, sim.h, self.config.eta * sim.h ** 2,
+                       P.rate("u"))
+
+    def dt_limit(self, sim):
+        P = sim.particles
+        limits = []
+        if self.nu_max > 0:
+            limits.append(0.125 * sim.h ** 2 / self.nu_max)
+        a_max = max_norm(P.rate("u"), P["mobile"])
+        if a_max > 0:
+            limits.append(0.25 * np.sqrt(sim.h / a_max))
+        return min(limits) if limits else None
+
+
+@hookimpl
+def sphkit_physics():
+    return [Momentum]

@@ -1,0 +1,277 @@
+"""Case files: YAML validated by a pydantic schema that grows with the installed plugins.
+
+The core owns the geometry, resolution, bodies, time and output sections; every physics
+plugin owns its section ``physics.<name>`` (or ``analysis.<name>``) through its Config model,
+and may declare per-phase properties (``phases.<phase>.<property>``).
+"""
+from __future__ import annotations
+
+import copy
+import json
+from pathlib import Path
+from typing import Any, Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, ValidationError, create_model, model_validator
+
+from .plugins import Offer, discover
+
+Scalar = float | str  # a number or an expression in x, y, z and the case parameters
+
+
+class CaseError(Exception):
+    """A case file that cannot be run; the message names the field and the fix."""
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class Domain(Strict):
+    lo: list[float] = Field(description="lower corner of the fluid domain [m]")
+    hi: list[float] = Field(description="upper corner of the fluid domain [m]")
+    periodic: list[bool] | None = Field(None, description="periodic axes; default none")
+
+    @model_validator(mode="after")
+    def _check(self):
+        if len(self.lo) != len(self.hi):
+            raise ValueError("lo and hi must have the same length")
+        if any(h <= l for l, h in zip(self.lo, self.hi)):
+            raise ValueError(f"hi must exceed lo on every axis (lo={self.lo}, hi={self.hi})")
+        if self.periodic is not None and len(self.periodic) != len(self.lo):
+            raise ValueError("periodic needs one entry per axis")
+        return self
+
+
+class Resolution(Strict):
+    dx: PositiveFloat | None = Field(None, description="particle spacing [m]")
+    nx: int | None = Field(None, ge=4, le=100000,
+                           description="particles across the domain's first axis (sets dx)")
+    h_over_dx: float = Field(1.3, ge=1.0, le=3.0, description="smoothing length h / dx")
+    kernel: Literal["hyperbolic", "cubic_spline", "wendland_c2"] = "wendland_c2"
+
+    @model_validator(mode="after")
+    def _one_of(self):
+        if (self.dx is None) == (self.nx is None):
+            raise ValueError("give exactly one of dx (spacing in m) or nx (particles across)")
+        return self
+
+
+class TimeControl(Strict):
+    t_end: PositiveFloat = Field(description="simulated end time [s]")
+    dt: Literal["auto"] | PositiveFloat = Field("auto", description="fixed step [s] or auto")
+    dt_max: PositiveFloat | None = Field(None, description="upper bound on an auto step [s]")
+    cfl: float = Field(1.0, gt=0.0, le=2.0, description="multiplier on every plugin dt limit")
+    max_steps: int | None = Field(None, ge=1, description="stop after this many steps")
+    min_dt_ratio: float = Field(1e-4, gt=0.0, lt=1.0,
+                                description="stop as unstable if dt falls below this fraction of the first dt")
+    progress_s: float = Field(2.0, gt=0.0, description="seconds between progress lines")
+
+
+class Output(Strict):
+    snapshots: int = Field(10, ge=1, le=100000, description="snapshots written over the run")
+    fields: list[str] | None = Field(None, description="fields to write; default all")
+    pictures: int = Field(3, ge=0, le=1000, description="PNG snapshots over the run")
+    color_by: str = Field("phase", description="field that colours the pictures (or 'speed')")
+
+
+class Body(Strict):
+    name: str | None = None
+    shape: Literal["box", "circle", "sphere", "container"]
+    role: Literal["fluid", "wall"] = "fluid"
+    phase: str | None = Field(None, description="phase name from `phases`; walls default to the first phase")
+    lo: list[float] | None = None
+    hi: list[float] | None = None
+    center: list[float] | None = None
+    radius: PositiveFloat | None = None
+    layers: int = Field(3, ge=1, le=10, description="wall particle layers (container)")
+    open_sides: list[Literal["left", "right", "bottom", "top", "front", "back"]] = []
+    velocity: list[Scalar] | None = None
+    pressure: Scalar | None = None
+    temperature: Scalar | None = None
+    fields: dict[str, Scalar] = Field(default_factory=dict,
+                                      description="initial values of other fields by name")
+
+    @model_validator(mode="after")
+    def _shape_params(self):
+        if self.shape in ("box", "container") and (self.lo is None or self.hi is None):
+            raise ValueError(f"shape {self.shape!r} needs lo and hi")
+        if self.shape in ("circle", "sphere") and (self.center is None or self.radius is None):
+            raise ValueError(f"shape {self.shape!r} needs center and radius")
+        if self.shape == "container" and self.role != "wall":
+            raise ValueError("shape 'container' is a wall: set role: wall")
+        return self
+
+
+def _phase_model(offers: dict[str, Offer]) -> type[BaseModel]:
+    """The phases.<name> model: rho0 plus every property that an installed plugin declares."""
+    extra: dict[str, Any] = {}
+    for offer in offers.values():
+        for prop, spec in offer.cls.phase_properties.items():
+            extra[prop] = (float | None, Field(spec.default, ge=spec.ge,
+                                               description=f"{spec.doc} (used by {offer.cls.name})"))
+    return create_model("Phase", __base__=Strict,
+                        rho0=(PositiveFloat, Field(description="reference density [kg/m^3]")),
+                        **extra)
+
+
+def _sections_model(offers: dict[str, Offer], section: str) -> type[BaseModel]:
+    fields = {name: (o.cls.Config | None, None) for name, o in offers.items()
+              if o.cls.section == section}
+    return create_model(section.capitalize(), __base__=Strict, **fields)
+
+
+class CaseBase(Strict):
+    """The core sections of a case; phases, physics and analysis are added per installation."""
+
+    name: str = Field(description="short case name, used in outputs")
+    description: str = ""
+    dimension: Literal[1, 2, 3]
+    parameters: dict[str, float] = Field(default_factory=dict,
+                                         description="names usable in expressions")
+    domain: Domain
+    resolution: Resolution
+    gravity: list[float] | None = Field(None, description="body acceleration [m/s^2]")
+    bodies: list[Body] = Field(min_length=1)
+    plugins: list[str] = Field(default_factory=list,
+                               description="extra plugin modules or .py files")
+    time: TimeControl
+    output: Output = Field(default_factory=Output)
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        d = self.dimension
+        if len(self.domain.lo) != d:
+            raise ValueError(f"domain.lo has {len(self.domain.lo)} entries; dimension is {d}")
+        if self.gravity is not None and len(self.gravity) != d:
+            raise ValueError(f"gravity has {len(self.gravity)} entries; dimension is {d}")
+        phases = self.phases  # type: ignore[attr-defined]
+        if not phases:
+            raise ValueError("phases: define at least one phase")
+        for i, b in enumerate(self.bodies):
+            for key in ("lo", "hi", "center", "velocity"):
+                v = getattr(b, key)
+                if v is not None and len(v) != d:
+                    raise ValueError(f"bodies.{i}.{key} has {len(v)} entries; dimension is {d}")
+            if b.phase is not None and b.phase not in phases:
+                raise ValueError(f"bodies.{i}.phase {b.phase!r} is not in phases ({', '.join(phases)})")
+            if b.role == "fluid" and b.phase is None:
+                raise ValueError(f"bodies.{i}: a fluid body needs a phase (one of {', '.join(phases)})")
+            if (b.shape == "circle" and d != 2) or (b.shape == "sphere" and d != 3):
+                raise ValueError(f"bodies.{i}: shape {b.shape} does not fit dimension {d}")
+        return self
+
+    @property
+    def dx(self) -> float:
+        r = self.resolution
+        return r.dx if r.dx is not None else (self.domain.hi[0] - self.domain.lo[0]) / r.nx
+
+    @property
+    def h(self) -> float:
+        return self.resolution.h_over_dx * self.dx
+
+
+def case_model(offers: dict[str, Offer]) -> type[BaseModel]:
+    """The pydantic model of a whole case for the given installed physics."""
+    phase = _phase_model(offers)
+    physics = _sections_model(offers, "physics")
+    analysis = _sections_model(offers, "analysis")
+    return create_model(
+        "Case", __base__=CaseBase,
+        phases=(dict[str, phase], Field(description="phases by name with their properties")),
+        physics=(physics, Field(default_factory=physics, description="physics sections by plugin")),
+        analysis=(analysis, Field(default_factory=analysis, description="validation probes by plugin")),
+    )
+
+
+# --- loading -------------------------------------------------------------------------------
+
+def parse_override(text: str) -> tuple[list[str], Any]:
+    """'a.b.0.c=value' -> (['a', 'b', '0', 'c'], value parsed as YAML)."""
+    if "=" not in text:
+        raise CaseError(f"--set {text!r}: expected KEY=VALUE, e.g. resolution.nx=50")
+    key, value = text.split("=", 1)
+    return key.strip().split("."), yaml.safe_load(value)
+
+
+def apply_override(raw: dict, path: list[str], value: Any) -> None:
+    """Set a dotted path in the raw case mapping (list indices allowed)."""
+    node: Any = raw
+    for i, part in enumerate(path[:-1]):
+        if isinstance(node, list):
+            node = node[int(part)]
+            continue
+        nxt = path[i + 1]
+        if part not in node or node[part] is None:
+            node[part] = [] if nxt.isdigit() else {}
+        node = node[part]
+    last = path[-1]
+    if isinstance(node, list):
+        node[int(last)] = value
+    else:
+        node[last] = value
+
+
+def format_errors(err: ValidationError, model: type[BaseModel] | None = None) -> str:
+    """One line per problem: the dotted field, what is wrong, and what is allowed."""
+    lines = []
+    for e in err.errors():
+        loc = ".".join(str(p) for p in e["loc"])
+        msg = e["msg"]
+        if e["type"] == "extra_forbidden":
+            msg = "unknown field (check the spelling; `sphkit schema` lists the allowed ones)"
+        ctx = e.get("ctx") or {}
+        allowed = ""
+        for k in ("ge", "gt", "le", "lt"):
+            if k in ctx:
+                allowed += f" {k} {ctx[k]}"
+        inp = e.get("input")
+        shown = "" if isinstance(inp, dict) else f" (got {inp!r})"
+        lines.append(f"  {loc}: {msg}{shown}" + (f"; allowed:{allowed}" if allowed and "allowed" not in msg else ""))
+    return "invalid case:\n" + "\n".join(lines)
+
+
+def load_raw(path: str | Path, overrides: list[str] = ()) -> dict:
+    path = Path(path)
+    if not path.exists():
+        raise CaseError(f"case file {str(path)!r} does not exist")
+    try:
+        raw = yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as exc:
+        raise CaseError(f"{path}: not valid YAML: {exc}") from exc
+    if not isinstance(raw, dict):
+        raise CaseError(f"{path}: a case file is a mapping of sections")
+    for text in overrides:
+        keys, value = parse_override(text)
+        try:
+            apply_override(raw, keys, value)
+        except (KeyError, IndexError, ValueError, TypeError) as exc:
+            raise CaseError(f"--set {text!r}: no such place in the case ({exc})") from exc
+    return raw
+
+
+def load_case(path: str | Path, overrides: list[str] = ()):
+    """Read, override and validate a case; returns (case, offers, plugin manager)."""
+    raw = load_raw(path, overrides)
+    return validate_case(raw, base_dir=Path(path).parent)
+
+
+def validate_case(raw: dict, base_dir: Path | None = None):
+    extra = raw.get("plugins") or []
+    if not isinstance(extra, list):
+        raise CaseError("plugins: must be a list of module names or .py files")
+    try:
+        pm, offers = discover(extra, base_dir)
+    except (ImportError, FileNotFoundError, TypeError, ValueError) as exc:
+        raise CaseError(str(exc)) from exc
+    model = case_model(offers)
+    try:
+        case = model.model_validate(copy.deepcopy(raw))
+    except ValidationError as exc:
+        raise CaseError(format_errors(exc, model)) from None
+    return case, offers, pm
+
+
+def case_json(case: BaseModel) -> str:
+    """The resolved case (defaults filled in) as JSON, stored with every result."""
+    return json.dumps(case.model_dump(mode="json"), sort_keys=True)

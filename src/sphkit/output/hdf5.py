@@ -1,0 +1,66 @@
+"""HDF5 result file (h5py): one group per snapshot, the resolved case and versions as attributes."""
+from __future__ import annotations
+
+import json
+import platform
+from datetime import datetime, timezone
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+from .. import __version__
+
+
+def versions() -> dict[str, str]:
+    import numba
+    import pluggy
+    import pydantic
+    return {"sphkit": __version__, "python": platform.python_version(), "numpy": np.__version__,
+            "numba": numba.__version__, "h5py": h5py.__version__, "pydantic": pydantic.__version__,
+            "pluggy": pluggy.__version__}
+
+
+class ResultFile:
+    """Appends snapshots to DIR/result.h5 and keeps the list for the XDMF sidecar."""
+
+    def __init__(self, path: Path, case_json: str, fields: list[str] | None):
+        self.path = Path(path)
+        self.fields = fields
+        self.snapshots: list[tuple[str, float, int, dict[str, tuple]]] = []
+        with h5py.File(self.path, "w") as f:
+            f.attrs["case"] = case_json
+            f.attrs["versions"] = json.dumps(versions())
+            f.attrs["created"] = datetime.now(timezone.utc).isoformat()
+            f.create_group("snapshots")
+
+    def write(self, particles, t: float, step: int) -> str:
+        """Write every (or the chosen) field of the current state; return the group name."""
+        name = f"{len(self.snapshots):06d}"
+        shapes = {}
+        with h5py.File(self.path, "a") as f:
+            g = f["snapshots"].create_group(name)
+            g.attrs["time"] = t
+            g.attrs["step"] = step
+            g.attrs["n"] = particles.n
+            order = np.argsort(particles["id"], kind="stable")  # stable ids across snapshots
+            for key, arr in particles.arrays.items():
+                if self.fields is not None and key not in self.fields and key not in ("x", "id", "phase"):
+                    continue
+                g.create_dataset(key, data=arr[order], compression="gzip", compression_opts=1)
+                shapes[key] = (arr.shape, arr.dtype)
+        self.snapshots.append((name, t, step, shapes))
+        return name
+
+    def write_series(self, group: str, series: dict[str, np.ndarray]) -> None:
+        with h5py.File(self.path, "a") as f:
+            g = f.require_group("series").require_group(group)
+            for key, arr in series.items():
+                if key in g:
+                    del g[key]
+                g.create_dataset(key, data=np.asarray(arr))
+
+    def write_attrs(self, **attrs) -> None:
+        with h5py.File(self.path, "a") as f:
+            for k, v in attrs.items():
+                f.attrs[k] = v

@@ -1,0 +1,65 @@
+"""PNG pictures: particle snapshots coloured by phase or a field, and time-series plots."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def snapshot(path: Path, particles, phase_names: list[str], t: float, color_by: str,
+             dx: float, title: str = "") -> None:
+    """Scatter of the particles (2D; the x-y plane of a 3D run, 1D as a line)."""
+    x = particles["x"]
+    fluid = particles["mobile"] == 1
+    fig, ax = plt.subplots(figsize=(6.4, 5.2), dpi=110)
+    xy = x if x.shape[1] >= 2 else np.column_stack([x[:, 0], np.zeros(len(x))])
+    ax.set_aspect("equal")
+    span = max(np.ptp(xy[:, 0]), np.ptp(xy[:, 1]), dx)
+    size = max(0.5, (72 * 5.0 * dx / span) ** 2)
+    ax.scatter(xy[~fluid, 0], xy[~fluid, 1], s=size, c="0.55", marker="s", linewidths=0)
+    if color_by == "phase":
+        ph = particles["phase"][fluid]
+        for k in np.unique(ph):
+            sel = ph == k
+            ax.scatter(xy[fluid][sel, 0], xy[fluid][sel, 1], s=size, linewidths=0,
+                       label=phase_names[k])
+        ax.legend(loc="upper right", fontsize=8, markerscale=3)
+    else:
+        if color_by == "speed":
+            values, label = np.linalg.norm(particles["u"][fluid], axis=1), "speed [m/s]"
+        else:
+            arr = particles[color_by][fluid]
+            values, label = (np.linalg.norm(arr, axis=1) if arr.ndim > 1 else arr), color_by
+        sc = ax.scatter(xy[fluid, 0], xy[fluid, 1], s=size, c=values, cmap="viridis", linewidths=0)
+        fig.colorbar(sc, ax=ax, label=label, shrink=0.8)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(f"{title}  t = {t:.4g} s".strip())
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def series_plot(path: Path, name: str, series: dict[str, np.ndarray]) -> None:
+    """Plot every series against the first one (the time axis)."""
+    keys = list(series)
+    t_key = keys[0]
+    fig, ax = plt.subplots(figsize=(6.4, 4.0), dpi=110)
+    ref_keys = [k for k in keys[1:] if k.startswith("reference_")]
+    for k in keys[1:]:
+        if k.startswith("reference_"):
+            continue
+        ax.plot(series[t_key], series[k], label=k)
+    if len(ref_keys) == 2:
+        ax.plot(series[ref_keys[0]], series[ref_keys[1]], "ko", label="reference")
+    ax.set_xlabel(t_key)
+    ax.legend(fontsize=8)
+    ax.set_title(name)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)

@@ -1,0 +1,181 @@
+"""Drive one run: output directory, snapshots, progress, stability guard, summary.json."""
+from __future__ import annotations
+
+import json
+import math
+import shutil
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .case import case_json
+from .output.hdf5 import ResultFile, versions
+from .output.pictures import series_plot, snapshot
+from .output.xdmf import write_xdmf
+from .plan import Plan
+from .simulation import Simulation
+
+
+class OutputExists(Exception):
+    """The output directory holds files and the user did not allow replacing them."""
+
+
+class Unstable(Exception):
+    """The state became non-finite or dt collapsed; the message says when and where."""
+
+
+@dataclass
+class RunResult:
+    summary: dict
+    out_dir: Path
+    sim: Simulation = field(repr=False)
+
+    @property
+    def metrics(self) -> dict:
+        return self.summary["metrics"]
+
+
+def prepare_out_dir(out: Path, overwrite: bool) -> None:
+    """Create `out`; refuse to replace an existing non-empty directory unless told to."""
+    if out.exists() and any(out.iterdir()):
+        if not overwrite:
+            raise OutputExists(f"output directory {str(out)!r} already holds files; "
+                               f"choose another --out or pass --overwrite to replace it")
+        shutil.rmtree(out)
+    out.mkdir(parents=True, exist_ok=True)
+
+
+class Progress:
+    """A line every few seconds: step, simulated time, dt, throughput and ETA."""
+
+    def __init__(self, t_end: float, every_s: float, stream=sys.stderr, quiet: bool = False):
+        self.t_end, self.every, self.stream, self.quiet = t_end, every_s, stream, quiet
+        self.start = time.perf_counter()
+        self.last = self.start
+
+    def update(self, sim: Simulation, force: bool = False) -> None:
+        now = time.perf_counter()
+        if self.quiet or (not force and now - self.last < self.every):
+            return
+        self.last = now
+        elapsed = now - self.start
+        frac = sim.t / self.t_end
+        eta = elapsed * (1 - frac) / frac if frac > 0 else float("nan")
+        rate = sim.step * sim.particles.n / elapsed if elapsed > 0 else 0.0
+        print(f"step {sim.step:7d}  t = {sim.t:.4e} s ({100 * frac:5.1f}%)  dt = {sim.dt:.3e} s  "
+              f"{rate:.3g} particle-steps/s  ETA {eta:6.1f} s", file=self.stream, flush=True)
+
+
+def run_plan(plan: Plan, out: Path, overwrite: bool = False, quiet: bool = False) -> RunResult:
+    """Run a planned case to its end time, writing everything into `out`."""
+    case = plan.case
+    out = Path(out)
+    prepare_out_dir(out, overwrite)
+    wall0 = time.perf_counter()
+    sim = Simulation(plan)
+    sim.setup()
+    result = ResultFile(out / "result.h5", case_json(case), case.output.fields)
+    pics = out / "pictures"
+    tc, oc = case.time, case.output
+    snap_times = [tc.t_end * (k + 1) / oc.snapshots for k in range(oc.snapshots)]
+    pic_times = [tc.t_end * (k + 1) / oc.pictures for k in range(oc.pictures)] if oc.pictures else []
+
+    def picture(tag: str) -> None:
+        pics.mkdir(exist_ok=True)
+        snapshot(pics / f"{tag}.png", sim.particles, sim.phases.names, sim.t, oc.color_by,
+                 sim.dx, title=case.name)
+
+    result.write(sim.particles, sim.t, sim.step)
+    write_xdmf(out / "result.xdmf", "result.h5", result.snapshots, sim.dim)
+    if oc.pictures:
+        picture("t0000")
+    progress = Progress(tc.t_end, tc.progress_s, quiet=quiet)
+    status, message = "completed", ""
+    step_times: list[float] = []
+    dt_first = None
+    setup_s = time.perf_counter() - wall0
+    try:
+        while sim.t < tc.t_end * (1 - 1e-12):
+            if tc.max_steps and sim.step >= tc.max_steps:
+                status, message = "stopped", f"reached time.max_steps = {tc.max_steps}"
+                break
+            t_stop = min([t for t in snap_times + pic_times if t > sim.t * (1 + 1e-12)] + [tc.t_end])
+            ts = time.perf_counter()
+            finite = sim.advance(t_stop)
+            step_times.append(time.perf_counter() - ts)
+            if not finite:
+                raise Unstable(f"non-finite velocity or density at step {sim.step}, t = {sim.t:.6g} s")
+            if dt_first is None:
+                dt_first = sim.dt_stable
+            elif sim.dt_stable < tc.min_dt_ratio * dt_first:
+                raise Unstable(f"time step collapsed to {sim.dt_stable:.3e} s (first step {dt_first:.3e} s) "
+                               f"at step {sim.step}, t = {sim.t:.6g} s; limits: {sim.dt_limits}")
+            if any(abs(sim.t - t) <= 1e-9 * tc.t_end for t in snap_times):
+                result.write(sim.particles, sim.t, sim.step)
+                write_xdmf(out / "result.xdmf", "result.h5", result.snapshots, sim.dim)
+            if any(abs(sim.t - t) <= 1e-9 * tc.t_end for t in pic_times):
+                picture(f"t{len(list(pics.glob('t*.png'))):04d}")
+            progress.update(sim)
+    except Unstable as exc:
+        status, message = "unstable", str(exc) + "; the snapshots written before it are kept in result.h5"
+        print(f"sphkit: {message}", file=sys.stderr)
+    progress.update(sim, force=True)
+    wall_s = time.perf_counter() - wall0
+    metrics = sim.diagnostics() if status != "unstable" else {}
+    metrics = {k: v for k, v in metrics.items() if v is not None}
+    for phys in sim.physics.values():
+        series = getattr(phys, "series", None)
+        if series is not None:
+            data = series()
+            result.write_series(phys.name, data)
+            if oc.pictures:
+                pics.mkdir(exist_ok=True)
+                series_plot(pics / f"series_{phys.name}.png", phys.name, data)
+    first = step_times[0] if step_times else 0.0
+    rest = step_times[1:]
+    loop_s = float(sum(rest))
+    mean_step = loop_s / len(rest) if rest else 0.0
+    summary = {
+        "case": case.name,
+        "status": status,
+        "message": message,
+        "dimension": sim.dim,
+        "dx": sim.dx,
+        "h": sim.h,
+        "kernel": case.resolution.kernel,
+        "particles": int(sim.particles.n),
+        "fluid_particles": int(plan.scene.n_fluid),
+        "steps": int(sim.step),
+        "t_end": float(sim.t),
+        "wall_s": wall_s,
+        "setup_s": setup_s,
+        "compile_s": max(first - mean_step, 0.0),
+        "loop_s": loop_s,
+        "particle_steps_per_s": (sim.particles.n * len(rest) / loop_s) if loop_s > 0 else None,
+        "time_per_plugin_s": {k: round(v, 6) for k, v in sim.timers.items()},
+        "active_physics": [p.name for p in plan.physics],
+        "fields": sorted(sim.particles.arrays),
+        "metrics": metrics,
+        "versions": versions(),
+    }
+    (out / "summary.json").write_text(json.dumps(_finite(summary), indent=2) + "\n")
+    result.write_attrs(status=status, summary=json.dumps(_finite(summary)))
+    if oc.pictures and status == "completed":
+        picture("final")
+    return RunResult(summary, out, sim)
+
+
+def _finite(obj):
+    """JSON has no NaN: store them as null."""
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    if isinstance(obj, dict):
+        return {k: _finite(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_finite(v) for v in obj]
+    if isinstance(obj, np.generic):
+        return _finite(obj.item())
+    return obj

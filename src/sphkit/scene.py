@@ -1,0 +1,144 @@
+"""From a validated case to particle positions, initial values and a Scene summary."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .api import Scene
+from .case import CaseError
+
+_EXPR_NAMES = {name: getattr(np, name) for name in (
+    "pi", "sin", "cos", "tan", "exp", "log", "sqrt", "tanh", "abs", "where", "minimum",
+    "maximum", "arctan2", "sinh", "cosh", "e")}
+
+
+def evaluate(expr, x: np.ndarray, params: dict[str, float], where: str) -> np.ndarray:
+    """A number or an expression in x, y, z and the case parameters, at positions x (n, d)."""
+    n = x.shape[0]
+    if not isinstance(expr, str):
+        return np.full(n, float(expr))
+    names = dict(_EXPR_NAMES)
+    names.update(params)
+    for a, axis in enumerate("xyz"[: x.shape[1]]):
+        names[axis] = x[:, a]
+    try:
+        value = eval(expr, {"__builtins__": {}}, names)  # noqa: S307 (no builtins: arithmetic only)
+    except Exception as exc:  # the user's expression: report it with its place in the case
+        raise CaseError(f"{where}: cannot evaluate {expr!r}: {exc}") from None
+    return np.broadcast_to(np.asarray(value, dtype=float), (n,)).copy()
+
+
+def _lattice(lo: np.ndarray, hi: np.ndarray, anchor: np.ndarray, dx: float) -> np.ndarray:
+    """Points anchor + (i + 1/2) dx that lie in [lo, hi) on every axis."""
+    axes = []
+    for a in range(lo.size):
+        i0 = int(np.ceil((lo[a] - anchor[a]) / dx - 0.5 - 1e-9))
+        i1 = int(np.floor((hi[a] - anchor[a]) / dx - 0.5 - 1e-9))
+        axes.append(anchor[a] + (np.arange(i0, i1 + 1) + 0.5) * dx)
+    grids = np.meshgrid(*axes, indexing="ij")
+    return np.stack([g.ravel() for g in grids], axis=1)
+
+
+_SIDES = {"left": (0, 0), "right": (0, 1), "bottom": (1, 0), "top": (1, 1),
+          "front": (2, 0), "back": (2, 1)}
+
+
+def body_points(body, dim: int, dx: float, anchor: np.ndarray) -> np.ndarray:
+    """Particle positions of one body on the lattice anchored at the domain's corner."""
+    if body.shape == "box":
+        return _lattice(np.array(body.lo, float), np.array(body.hi, float), anchor, dx)
+    if body.shape in ("circle", "sphere"):
+        c = np.array(body.center, float)
+        pts = _lattice(c - body.radius, c + body.radius, anchor, dx)
+        return pts[np.sum((pts - c) ** 2, axis=1) < body.radius ** 2]
+    # container: `layers` of wall particles outside [lo, hi], except on open sides
+    lo, hi = np.array(body.lo, float), np.array(body.hi, float)
+    ext_lo, ext_hi = lo - body.layers * dx, hi + body.layers * dx
+    for side in body.open_sides:
+        axis, upper = _SIDES[side]
+        if axis >= dim:
+            raise CaseError(f"open side {side!r} does not exist in {dim}D")
+        if upper:
+            ext_hi[axis] = hi[axis]
+        else:
+            ext_lo[axis] = lo[axis]
+    pts = _lattice(ext_lo, ext_hi, lo, dx)
+    inside = np.all((pts > lo) & (pts < hi), axis=1)
+    return pts[~inside]
+
+
+@dataclass
+class Layout:
+    """Particle positions and what each body set, before fields are allocated."""
+
+    x: np.ndarray
+    phase: np.ndarray
+    mobile: np.ndarray
+    body: np.ndarray
+    initial: dict[str, np.ndarray]
+
+
+def build_layout(case) -> Layout:
+    """Place every body's particles and evaluate their initial values."""
+    dim, dx = case.dimension, case.dx
+    anchor = np.array(case.domain.lo, float)
+    phase_names = list(case.phases)
+    params = dict(case.parameters)
+    xs, phases, mobiles, bodies = [], [], [], []
+    values: dict[str, list[tuple[int, np.ndarray]]] = {}
+    count = 0
+    for i, b in enumerate(case.bodies):
+        pts = body_points(b, dim, dx, anchor)
+        if pts.shape[0] == 0:
+            raise CaseError(f"bodies.{i} ({b.name or b.shape}) holds no particle at dx={dx:g}; "
+                            f"enlarge it or refine the resolution")
+        n = pts.shape[0]
+        xs.append(pts)
+        phases.append(np.full(n, phase_names.index(b.phase or phase_names[0]), np.int32))
+        mobiles.append(np.full(n, 1 if b.role == "fluid" else 0, np.int8))
+        bodies.append(np.full(n, i, np.int32))
+        given = dict(b.fields)
+        if b.pressure is not None:
+            given["p"] = b.pressure
+        if b.temperature is not None:
+            given["T"] = b.temperature
+        for name, expr in given.items():
+            values.setdefault(name, []).append((count, evaluate(expr, pts, params, f"bodies.{i}.{name}")))
+        if b.velocity is not None:
+            u = np.stack([evaluate(e, pts, params, f"bodies.{i}.velocity.{a}")
+                          for a, e in enumerate(b.velocity)], axis=1)
+            values.setdefault("u", []).append((count, u))
+        count += n
+    x = np.concatenate(xs)
+    initial = {}
+    for name, chunks in values.items():
+        shape = (count,) + chunks[0][1].shape[1:]
+        arr = np.full(shape, np.nan)
+        for start, v in chunks:
+            arr[start:start + v.shape[0]] = v
+        initial[name] = arr
+    return Layout(x, np.concatenate(phases), np.concatenate(mobiles), np.concatenate(bodies), initial)
+
+
+def make_scene(case, layout: Layout) -> Scene:
+    """Summarise what the case puts in the domain, for the plugins' needed() decisions."""
+    fluid = layout.mobile == 1
+    names = list(case.phases)
+    speed = 0.0
+    if "u" in layout.initial and fluid.any():
+        u = np.nan_to_num(layout.initial["u"][fluid])
+        speed = float(np.sqrt((u ** 2).sum(axis=1)).max())
+    extent = np.ptp(layout.x[fluid], axis=0) + case.dx if fluid.any() else np.zeros(case.dimension)
+    sections = {f"physics.{k}" for k, v in case.physics if v is not None}
+    sections |= {f"analysis.{k}" for k, v in case.analysis if v is not None}
+    periodic = tuple(case.domain.periodic or [False] * case.dimension)
+    return Scene(
+        dim=case.dimension, dx=case.dx, h=case.h, kernel=case.resolution.kernel,
+        phases={k: v.model_dump() for k, v in case.phases.items()},
+        fluid_phases=sorted({names[i] for i in np.unique(layout.phase[fluid])}),
+        n_fluid=int(fluid.sum()), n_wall=int((~fluid).sum()), periodic=periodic,
+        gravity=np.array(case.gravity or [0.0] * case.dimension, float),
+        max_speed=speed, fluid_extent=extent, initial=layout.initial, sections=sections,
+        t_end=case.time.t_end,
+    )

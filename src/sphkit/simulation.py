@@ -1,0 +1,177 @@
+"""One simulation: particles, neighbours, the active physics on their own plugin manager."""
+from __future__ import annotations
+
+import time
+import types
+
+import numpy as np
+import pluggy
+
+from . import hookspecs
+from .api import STAGES
+from .integrator import Midpoint, speed_check
+from .kernels import SUPPORT_RADIUS, kernel_id
+from .neighbors import Grid, NeighborList
+from .particles import Particles
+from .plan import Plan
+
+STAGE_HOOKS = ("setup", "prepare", "rates", "dt_limit", "after_step", "diagnostics")
+
+
+class PhaseTable:
+    """Per-phase constants as arrays indexed by the particle field `phase`."""
+
+    def __init__(self, phases: dict[str, dict]):
+        self.names = list(phases)
+        keys = sorted({k for props in phases.values() for k in props})
+        self.arrays: dict[str, np.ndarray] = {}
+        for k in keys:
+            vals = [phases[p].get(k) for p in self.names]
+            self.arrays[k] = np.array([np.nan if v is None else float(v) for v in vals])
+
+    def __getitem__(self, key: str) -> np.ndarray:
+        return self.arrays[key]
+
+    def __setitem__(self, key: str, value) -> None:
+        self.arrays[key] = np.asarray(value, dtype=float)
+
+    def __contains__(self, key: str) -> bool:
+        return key in self.arrays
+
+
+def _adapter(phys, timers: dict[str, float]):
+    """A pluggy plugin object exposing the physics' stage methods, timed per physics."""
+    ns = types.SimpleNamespace()
+    name = phys.name
+    for hook in STAGE_HOOKS:
+        method = getattr(phys, hook, None)
+        if method is None:
+            continue
+
+        def impl(sim, _m=method):
+            t0 = time.perf_counter()
+            try:
+                return _m(sim)
+            finally:
+                timers[name] += time.perf_counter() - t0
+
+        setattr(ns, f"sphkit_{hook}", hookspecs.hookimpl(impl))
+    return ns
+
+
+class Simulation:
+    """State and stage calls of one run; the driver (runner) owns output and the loop."""
+
+    def __init__(self, plan: Plan):
+        case, scene, layout = plan.case, plan.scene, plan.layout
+        self.plan, self.case, self.scene = plan, case, scene
+        self.dim, self.dx, self.h = case.dimension, case.dx, case.h
+        self.kernel = kernel_id(case.resolution.kernel)
+        self.gravity = np.ascontiguousarray(scene.gravity, dtype=float)
+        self.phases = PhaseTable(scene.phases)
+        n = plan.n_particles
+        P = self.particles = Particles(self.dim, n, plan.fields)
+        P["x"][:] = layout.x
+        P["phase"][:] = layout.phase
+        P["mobile"][:] = layout.mobile
+        P["id"][:] = np.arange(n)
+        P["rho"][:] = self.phases["rho0"][layout.phase]
+        P["m"][:] = P["rho"] * self.dx ** self.dim
+        for name, values in layout.initial.items():
+            if name in P:
+                target = P[name]
+                given = ~np.isnan(values) if values.ndim == 1 else ~np.isnan(values).any(axis=1)
+                target[given] = values[given]
+        self.grid = self._grid()
+        self.nbrs = NeighborList(self.dim, self.kernel, self.h, self.grid)
+        self.integrator = Midpoint(P)
+        self.timers = {"neighbors": 0.0, **{p.name: 0.0 for p in plan.physics}}
+        self.pm = pluggy.PluginManager("sphkit")
+        self.pm.add_hookspecs(hookspecs)
+        # pluggy calls implementations last-registered-first: register in reverse stage order
+        # so that every hook runs the physics in the explicit order of STAGES.
+        for phys in sorted(plan.physics, key=lambda p: STAGES.index(p.stage), reverse=True):
+            self.pm.register(_adapter(phys, self.timers), name=phys.name)
+        self.physics = {p.name: p for p in plan.physics}
+        self.t = 0.0
+        self.step = 0
+        self.dt = 0.0
+        self.dt_stable = 0.0
+        self.max_speed = scene.max_speed
+        self.dt_limits: dict[str, float] = {}
+        self.reorder_every = 20
+
+    def _grid(self) -> Grid:
+        c = self.case
+        lo = np.array(c.domain.lo, float)
+        hi = np.array(c.domain.hi, float)
+        per = list(c.domain.periodic or [False] * self.dim)
+        x = self.particles["x"]
+        support = SUPPORT_RADIUS * self.h
+        for a in range(self.dim):
+            if not per[a]:  # include walls outside the domain, with room for splashes
+                lo[a] = min(lo[a], x[:, a].min()) - support
+                hi[a] = max(hi[a], x[:, a].max()) + support
+        return Grid.for_domain(lo, hi, per, support)
+
+    @property
+    def hook(self):
+        return self.pm.hook
+
+    def setup(self) -> None:
+        self.hook.sphkit_setup(sim=self)
+
+    def evaluate(self) -> None:
+        """Neighbours, derived quantities and all rates at the current state."""
+        P = self.particles
+        t0 = time.perf_counter()
+        self.nbrs.build(P["x"])
+        self.timers["neighbors"] += time.perf_counter() - t0
+        P.zero_rates()
+        self.hook.sphkit_prepare(sim=self)
+        P.rate("x")[:] = P["u"]
+        self.hook.sphkit_rates(sim=self)
+
+    def reorder(self) -> None:
+        """Sort particles by cell for memory locality."""
+        perm = self.nbrs.sort_order(self.particles["x"]).copy()
+        self.particles.reorder(perm)
+
+    def time_step(self) -> float:
+        """The smallest limit reported by the active physics, times the case's cfl factor."""
+        tc = self.case.time
+        if tc.dt != "auto":
+            return tc.dt
+        limits = {}
+        for impl in self.pm.hook.sphkit_dt_limit.get_hookimpls():
+            value = impl.function(sim=self)
+            if value is not None:
+                limits[impl.plugin_name] = float(value)
+        self.dt_limits = limits
+        dt = min(limits.values()) * tc.cfl if limits else tc.t_end / 1000
+        if tc.dt_max:
+            dt = min(dt, tc.dt_max)
+        return dt
+
+    def advance(self, t_stop: float) -> bool:
+        """One step, not past t_stop; False if the state became non-finite."""
+        if self.step % self.reorder_every == 0:
+            self.reorder()
+        self.evaluate()
+        self.dt_stable = self.time_step()
+        dt = min(self.dt_stable, t_stop - self.t)
+        if t_stop - self.t - dt < 1e-6 * dt:
+            dt = t_stop - self.t
+        self.dt = dt
+        self.integrator.step(self, dt)
+        self.hook.sphkit_after_step(sim=self)
+        self.step += 1
+        P = self.particles
+        self.max_speed, finite = speed_check(P["u"], P["rho"], P["mobile"])
+        return bool(finite)
+
+    def diagnostics(self) -> dict:
+        out: dict = {}
+        for part in self.hook.sphkit_diagnostics(sim=self):
+            out.update(part or {})
+        return out
