@@ -28,5 +28,5 @@ physics:
   momentum: {pressure_form: seed, alpha: 0.05}
 analysis:
   dam_break_front: {column_width: 0.146}
-time: {t_end: 0.8}
+time: {t_end: 0.6}
 output: {snapshots: 20, pictures: 4, color_by: speed}

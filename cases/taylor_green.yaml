@@ -6,7 +6,7 @@ description: decaying Taylor-Green vortices; error against the analytic solution
 dimension: 2
 parameters: {U: 1.0, rho: 1.0}
 domain: {lo: [0.0, 0.0], hi: [1.0, 1.0], periodic: [true, true]}
-resolution: {nx: 50, h_over_dx: 1.5, kernel: wendland_c2}
+resolution: {nx: 50, h_over_dx: 1.3, kernel: cubic_spline}
 phases:
   fluid: {rho0: 1.0, mu: 0.01}
 bodies:

@@ -46,6 +46,8 @@ def continuity_rates(offsets, idx, rij, r, f, u, m, rho, phase, mobile, c, rho0,
         diff = 0.0
         ka = phase[a]
         for k in range(offsets[a], offsets[a + 1]):
+            if f[k] == 0.0:
+                continue
             b = idx[k]
             dot = 0.0
             for d in range(dim):
@@ -61,7 +63,7 @@ def continuity_rates(offsets, idx, rij, r, f, u, m, rho, phase, mobile, c, rho0,
                 drho_ab = rho[a] - rho[b] - rho0[ka] * gr / (c[ka] * c[ka])
                 r2 = r[k] * r[k]
                 diff += 2.0 * drho_ab * f[k] * r2 / (r2 + eta2) * m[b] / rho[b]
-        drho[a] = acc + delta * h * c[ka] * diff
+        drho[a] += acc + delta * h * c[ka] * diff
 
 
 class Continuity(Physics):

@@ -38,8 +38,13 @@ def momentum_rates(offsets, idx, rij, r, f, u, u_visc, m, rho, p, phase, mobile,
         if not mobile[a]:
             continue
         ka = phase[a]
-        acc = np.zeros(3)
+        ax = 0.0
+        ay = 0.0
+        az = 0.0
         for k in range(offsets[a], offsets[a + 1]):
+            fk = f[k]
+            if fk == 0.0:
+                continue
             b = idx[k]
             kb = phase[b]
             rr = rho[a] * rho[b]
@@ -50,19 +55,29 @@ def momentum_rates(offsets, idx, rij, r, f, u, u_visc, m, rho, p, phase, mobile,
             else:
                 pab = (p[a] + p[b]) / rr
             r2 = r[k] * r[k]
-            udotr = 0.0
-            for d in range(dim):
-                udotr += (u[a, d] - u[b, d]) * rij[k, d]
+            rx = rij[k, 0]
+            ry = rij[k, 1] if dim > 1 else 0.0
+            rz = rij[k, 2] if dim > 2 else 0.0
+            vx = u[a, 0] - u[b, 0]
+            vy = u[a, 1] - u[b, 1] if dim > 1 else 0.0
+            vz = u[a, 2] - u[b, 2] if dim > 2 else 0.0
+            udotr = vx * rx + vy * ry + vz * rz
             pi_ab = 0.0
             if alpha > 0.0 and udotr < 0.0:
                 mu_ab = h * udotr / (r2 + eta2)
                 pi_ab = -alpha * 0.5 * (c[ka] + c[kb]) * mu_ab / (0.5 * (rho[a] + rho[b]))
-            visc = m[b] * (mu[ka] + mu[kb]) * f[k] * r2 / (rr * (r2 + eta2))
-            fp = -m[b] * (pab + pi_ab) * f[k]
-            for d in range(dim):
-                acc[d] += fp * rij[k, d] + visc * (u[a, d] - u_visc[b, d])
-        for d in range(dim):
-            du[a, d] = g[d] + acc[d]
+            visc = m[b] * (mu[ka] + mu[kb]) * fk * r2 / (rr * (r2 + eta2))
+            fp = -m[b] * (pab + pi_ab) * fk
+            ax += fp * rx + visc * (u[a, 0] - u_visc[b, 0])
+            if dim > 1:
+                ay += fp * ry + visc * (u[a, 1] - u_visc[b, 1])
+            if dim > 2:
+                az += fp * rz + visc * (u[a, 2] - u_visc[b, 2])
+        du[a, 0] += g[0] + ax
+        if dim > 1:
+            du[a, 1] += g[1] + ay
+        if dim > 2:
+            du[a, 2] += g[2] + az
 
 
 @njit(parallel=True, cache=True)

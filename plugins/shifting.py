@@ -39,8 +39,12 @@ def compute_shift(offsets, idx, rij, w, f, m, rho, phase, mobile, u, scale, R, w
         if not mobile[a]:
             continue
         conc = w0 * m[a] / rho[a]
-        g = np.zeros(3)
+        gx = 0.0
+        gy = 0.0
+        gz = 0.0
         for k in range(offsets[a], offsets[a + 1]):
+            if f[k] == 0.0:
+                continue
             b = idx[k]
             vb = m[b] / rho[b]
             conc += vb * w[k]
@@ -48,13 +52,16 @@ def compute_shift(offsets, idx, rij, w, f, m, rho, phase, mobile, u, scale, R, w
                 continue
             q = w[k] / w_dx
             fac = vb * (1.0 + R * q * q * q * q) * f[k]
-            for d in range(dim):
-                g[d] += fac * rij[k, d]
+            gx += fac * rij[k, 0]
+            if dim > 1:
+                gy += fac * rij[k, 1]
+            if dim > 2:
+                gz += fac * rij[k, 2]
         if conc < threshold:
             continue
         s = 0.0
         for d in range(dim):
-            dr[a, d] = -scale * g[d]
+            dr[a, d] = -scale * (gx if d == 0 else (gy if d == 1 else gz))
             s += dr[a, d] * dr[a, d]
         s = np.sqrt(s)
         if s > max_shift:

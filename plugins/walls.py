@@ -36,18 +36,24 @@ def extrapolate_to_walls(offsets, idx, rij, w, u, rho, p, phase, mobile, rho0, c
         sw = 0.0
         sp = 0.0
         sgr = 0.0
-        su = np.zeros(3)
+        sux = 0.0
+        suy = 0.0
+        suz = 0.0
         for k in range(offsets[a], offsets[a + 1]):
             b = idx[k]
-            if not mobile[b]:
-                continue
             wk = w[k]
+            if not mobile[b] or wk == 0.0:
+                continue
             sw += wk
             sp += p[b] * wk
             gr = 0.0
             for d in range(dim):
                 gr += g[d] * rij[k, d]
-                su[d] += u[b, d] * wk
+            sux += u[b, 0] * wk
+            if dim > 1:
+                suy += u[b, 1] * wk
+            if dim > 2:
+                suz += u[b, 2] * wk
             sgr += rho[b] * gr * wk
         ka = phase[a]
         if sw > 0.0:
@@ -57,7 +63,7 @@ def extrapolate_to_walls(offsets, idx, rij, w, u, rho, p, phase, mobile, rho0, c
             p[a] = pw
             rho[a] = rho0[ka] + (pw - p_r[ka]) / (c[ka] * c[ka])
             for d in range(dim):
-                ubar = su[d] / sw
+                ubar = (sux if d == 0 else (suy if d == 1 else suz)) / sw
                 u_bc[a, d] = 2.0 * u[a, d] - ubar if no_slip else ubar
         else:
             p[a] = p_r[ka]

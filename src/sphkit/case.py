@@ -49,6 +49,8 @@ class Resolution(Strict):
                            description="particles across the domain's first axis (sets dx)")
     h_over_dx: float = Field(1.3, ge=1.0, le=3.0, description="smoothing length h / dx")
     kernel: Literal["hyperbolic", "cubic_spline", "wendland_c2"] = "wendland_c2"
+    neighbor_skin: float = Field(0.2, ge=0.0, le=1.0,
+                                 description="Verlet skin / h: pairs are reused until a particle moves half of it (0: search every evaluation)")
 
     @model_validator(mode="after")
     def _one_of(self):

@@ -20,7 +20,7 @@ def _axpy_mobile(out, base, rate, dt, mobile):
 
 @njit(parallel=True, cache=True)
 def speed_check(u, rho, mobile):
-    """Largest speed of mobile particles, and whether u and rho are finite everywhere."""
+    """Largest speed of mobile particles, and whether u and rho are finite (rho > 0) everywhere."""
     n, dim = u.shape
     v2max = 0.0
     bad = 0
@@ -28,7 +28,7 @@ def speed_check(u, rho, mobile):
         s = 0.0
         for a in range(dim):
             s += u[i, a] * u[i, a]
-        ok = np.isfinite(s) and np.isfinite(rho[i])
+        ok = np.isfinite(s) and np.isfinite(rho[i]) and rho[i] > 0.0
         bad += 0 if ok else 1
         v2max = max(v2max, s if (ok and mobile[i]) else 0.0)
     return np.sqrt(v2max), bad == 0
@@ -46,6 +46,10 @@ class Midpoint:
     def __init__(self, particles):
         self.particles = particles
         self.saved: dict[str, np.ndarray] = {}
+
+    def begin_step(self, sim) -> None:
+        """Rates at time n are needed for dt and the predictor."""
+        sim.evaluate()
 
     def _save(self) -> None:
         P = self.particles

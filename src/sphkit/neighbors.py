@@ -4,6 +4,11 @@ The list is a gather list (each particle stores all its neighbours), so every ph
 is a `prange` over particles with no atomics. For each pair it stores the separation
 r_ab = x_a - x_b (minimum image on periodic axes), |r_ab|, W_ab and F_ab = W'(r)/r, so
 plugins never recompute kernels.
+
+Verlet skin: the pairs are searched within 2h + skin and reused while no particle has moved
+more than skin/2 since; in between only the pair geometry and kernel values are refreshed.
+A listed pair may therefore lie beyond the support: its W and F are exactly zero, so every
+sum over W or grad W is unaffected (code that uses r alone must test r < 2h).
 """
 from __future__ import annotations
 
@@ -98,36 +103,44 @@ def _min_image(d: float, length: float, periodic: int) -> float:
     return d
 
 
+@njit(cache=True)
+def _neighbor_cell(c: int, off: int, n: int, periodic: int) -> int:
+    """Cell index along one axis after an offset, or -1 outside a non-periodic grid."""
+    cc = c + off
+    if cc < 0 or cc >= n:
+        if periodic:
+            return cc % n
+        return -1
+    return cc
+
+
 @njit(parallel=True, cache=True)
-def _count_pairs(x, lo, hi, size, ncell, periodic, starts, order, cell_of, radius, nnb):
+def _scan_pairs(x, lo, hi, ncell, periodic, starts, order, cell_of, radius, fill,
+                nnb, offsets, idx, rij, r, w, f, kind, h):
+    """Visit the 3^d cells around each particle; count pairs (fill=False) or store them."""
     n, dim = x.shape
     r2max = radius * radius
+    nx, ny, nz = ncell[0], ncell[1], ncell[2]
     for i in prange(n):
         c = cell_of[i]
-        ci = np.zeros(3, dtype=np.int64)
-        rem = c
-        for a in range(3):
-            ci[a] = rem % ncell[a]
-            rem //= ncell[a]
+        cx = c % nx
+        cy = (c // nx) % ny
+        cz = c // (nx * ny)
+        p = offsets[i] if fill else 0
         cnt = 0
-        for dz in range(-1 if dim > 2 else 0, 2 if dim > 2 else 1):
-            for dy in range(-1 if dim > 1 else 0, 2 if dim > 1 else 1):
-                for dxc in range(-1, 2):
-                    off = (dxc, dy, dz)
-                    cell = 0
-                    stride = 1
-                    ok = True
-                    for a in range(3):
-                        cc = ci[a] + off[a]
-                        if cc < 0 or cc >= ncell[a]:
-                            if periodic[a]:
-                                cc = cc % ncell[a]
-                            else:
-                                ok = False
-                        cell += stride * cc
-                        stride *= ncell[a]
-                    if not ok:
+        for oz in range(-1 if dim > 2 else 0, 2 if dim > 2 else 1):
+            kz = _neighbor_cell(cz, oz, nz, periodic[2])
+            if kz < 0:
+                continue
+            for oy in range(-1 if dim > 1 else 0, 2 if dim > 1 else 1):
+                ky = _neighbor_cell(cy, oy, ny, periodic[1])
+                if ky < 0:
+                    continue
+                for ox in range(-1, 2):
+                    kx = _neighbor_cell(cx, ox, nx, periodic[0])
+                    if kx < 0:
                         continue
+                    cell = kx + nx * (ky + ny * kz)
                     for k in range(starts[cell], starts[cell + 1]):
                         j = order[k]
                         if j == i:
@@ -136,61 +149,61 @@ def _count_pairs(x, lo, hi, size, ncell, periodic, starts, order, cell_of, radiu
                         for a in range(dim):
                             d = _min_image(x[i, a] - x[j, a], hi[a] - lo[a], periodic[a])
                             r2 += d * d
-                        if r2 < r2max:
+                        if r2 >= r2max:
+                            continue
+                        if not fill:
                             cnt += 1
-        nnb[i] = cnt
+                            continue
+                        idx[p] = j
+                        for a in range(dim):
+                            rij[p, a] = _min_image(x[i, a] - x[j, a], hi[a] - lo[a], periodic[a])
+                        rr = np.sqrt(r2)
+                        r[p] = rr
+                        wv, fv = w_and_f(rr, kind, dim, h)
+                        w[p] = wv
+                        f[p] = fv
+                        p += 1
+        if not fill:
+            nnb[i] = cnt
 
 
 @njit(parallel=True, cache=True)
-def _fill_pairs(x, lo, hi, size, ncell, periodic, starts, order, cell_of, radius,
-                offsets, idx, rij, r, w, f, kind, h):
+def _refresh_geometry(x, lo, hi, periodic, offsets, idx, rij, r):
     n, dim = x.shape
-    r2max = radius * radius
     for i in prange(n):
-        c = cell_of[i]
-        ci = np.zeros(3, dtype=np.int64)
-        rem = c
-        for a in range(3):
-            ci[a] = rem % ncell[a]
-            rem //= ncell[a]
-        p = offsets[i]
-        d = np.zeros(3)
-        for dz in range(-1 if dim > 2 else 0, 2 if dim > 2 else 1):
-            for dy in range(-1 if dim > 1 else 0, 2 if dim > 1 else 1):
-                for dxc in range(-1, 2):
-                    off = (dxc, dy, dz)
-                    cell = 0
-                    stride = 1
-                    ok = True
-                    for a in range(3):
-                        cc = ci[a] + off[a]
-                        if cc < 0 or cc >= ncell[a]:
-                            if periodic[a]:
-                                cc = cc % ncell[a]
-                            else:
-                                ok = False
-                        cell += stride * cc
-                        stride *= ncell[a]
-                    if not ok:
-                        continue
-                    for k in range(starts[cell], starts[cell + 1]):
-                        j = order[k]
-                        if j == i:
-                            continue
-                        r2 = 0.0
-                        for a in range(dim):
-                            d[a] = _min_image(x[i, a] - x[j, a], hi[a] - lo[a], periodic[a])
-                            r2 += d[a] * d[a]
-                        if r2 < r2max:
-                            idx[p] = j
-                            for a in range(dim):
-                                rij[p, a] = d[a]
-                            rr = np.sqrt(r2)
-                            r[p] = rr
-                            wv, fv = w_and_f(rr, kind, dim, h)
-                            w[p] = wv
-                            f[p] = fv
-                            p += 1
+        for k in range(offsets[i], offsets[i + 1]):
+            j = idx[k]
+            r2 = 0.0
+            for a in range(dim):
+                d = _min_image(x[i, a] - x[j, a], hi[a] - lo[a], periodic[a])
+                rij[k, a] = d
+                r2 += d * d
+            r[k] = np.sqrt(r2)
+
+
+@njit(parallel=True, cache=True)
+def _refresh_kernel(r, w, f, npairs, kind, dim, h):
+    for k in prange(npairs):
+        w[k], f[k] = w_and_f(r[k], kind, dim, h)  # exactly 0 beyond the support
+
+
+def _refresh_pairs(x, lo, hi, periodic, offsets, idx, rij, r, w, f, kind, h, npairs):
+    """Recompute separations and kernel values of the listed pairs (two vectorisable passes)."""
+    _refresh_geometry(x, lo, hi, periodic, offsets, idx, rij, r)
+    _refresh_kernel(r, w, f, npairs, kind, x.shape[1], h)
+
+
+@njit(parallel=True, cache=True)
+def _max_displacement(x, x_ref, lo, hi, periodic):
+    n, dim = x.shape
+    m2 = 0.0
+    for i in prange(n):
+        s = 0.0
+        for a in range(dim):
+            d = _min_image(x[i, a] - x_ref[i, a], hi[a] - lo[a], periodic[a])
+            s += d * d
+        m2 = max(m2, s)
+    return np.sqrt(m2)
 
 
 @njit(cache=True)
@@ -222,6 +235,10 @@ class NeighborList:
     w: np.ndarray = field(default=None)
     f: np.ndarray = field(default=None)
     npairs: int = 0
+    skin: float = 0.0  # [m], beyond the support 2h
+    builds: int = 0
+    refreshes: int = 0
+    _x_ref: np.ndarray = field(default=None, repr=False)
     # scratch for the cell list, reused between builds
     _cell_of: np.ndarray = field(default=None, repr=False)
     _counts: np.ndarray = field(default=None, repr=False)
@@ -230,8 +247,13 @@ class NeighborList:
     _nnb: np.ndarray = field(default=None, repr=False)
 
     @property
-    def radius(self) -> float:
+    def support(self) -> float:
         return SUPPORT_RADIUS * self.h
+
+    @property
+    def radius(self) -> float:
+        """Search radius: the kernel support plus the skin."""
+        return SUPPORT_RADIUS * self.h + self.skin
 
     def _ensure_particles(self, n: int) -> None:
         if self._cell_of is None or self._cell_of.size != n:
@@ -251,24 +273,49 @@ class NeighborList:
                       self._cell_of, self._counts, self._starts, self._order)
         return self._order
 
+    def update(self, x: np.ndarray) -> None:
+        """Make the list valid for positions x: refresh the pairs, or rebuild if needed."""
+        g = self.grid
+        if (self._x_ref is None or self._x_ref.shape != x.shape or self.skin <= 0.0
+                or _max_displacement(x, self._x_ref, g.lo, g.hi, g.periodic) > 0.5 * self.skin):
+            self.build(x)
+            return
+        _refresh_pairs(x, g.lo, g.hi, g.periodic, self.offsets, self.idx, self.rij, self.r,
+                       self.w, self.f, self.kernel, self.h, self.npairs)
+        self.refreshes += 1
+
+    def invalidate(self) -> None:
+        """Force a rebuild at the next update (particles were reordered, added or removed)."""
+        self._x_ref = None
+
+    def _allocate_pairs(self, cap: int) -> None:
+        self.idx = np.empty(cap, dtype=np.int32)
+        self.rij = np.empty((cap, self.dim))
+        self.r = np.empty(cap)
+        self.w = np.empty(cap)
+        self.f = np.empty(cap)
+
     def build(self, x: np.ndarray) -> None:
         """Rebuild the pair list for positions x (n, dim)."""
         self.sort_order(x)
         g = self.grid
-        _count_pairs(x, g.lo, g.hi, g.cell_size, g.ncell, g.periodic, self._starts,
-                     self._order, self._cell_of, self.radius, self._nnb)
+        if self.idx is None:
+            self._allocate_pairs(16)
+        _scan_pairs(x, g.lo, g.hi, g.ncell, g.periodic, self._starts, self._order,
+                    self._cell_of, self.radius, False, self._nnb, self.offsets, self.idx,
+                    self.rij, self.r, self.w, self.f, self.kernel, self.h)
         total = _prefix(self._nnb, self.offsets)
-        if self.idx is None or self.idx.size < total:
-            cap = int(total * 1.25) + 16  # grow with headroom so rebuilds rarely allocate
-            self.idx = np.empty(cap, dtype=np.int64)
-            self.rij = np.empty((cap, self.dim))
-            self.r = np.empty(cap)
-            self.w = np.empty(cap)
-            self.f = np.empty(cap)
-        _fill_pairs(x, g.lo, g.hi, g.cell_size, g.ncell, g.periodic, self._starts,
-                    self._order, self._cell_of, self.radius, self.offsets, self.idx,
+        if self.idx.size < total:
+            self._allocate_pairs(int(total * 1.25) + 16)  # headroom: rebuilds rarely allocate
+        _scan_pairs(x, g.lo, g.hi, g.ncell, g.periodic, self._starts, self._order,
+                    self._cell_of, self.radius, True, self._nnb, self.offsets, self.idx,
                     self.rij, self.r, self.w, self.f, self.kernel, self.h)
         self.npairs = total
+        self.builds += 1
+        if self.skin > 0.0:
+            if self._x_ref is None or self._x_ref.shape != x.shape:
+                self._x_ref = np.empty_like(x)
+            self._x_ref[...] = x
 
     def neighbors_of(self, a: int) -> np.ndarray:
         """Indices of the neighbours of particle a (for tests and diagnostics)."""

@@ -107,7 +107,8 @@ def run_plan(plan: Plan, out: Path, overwrite: bool = False, quiet: bool = False
             finite = sim.advance(t_stop)
             step_times.append(time.perf_counter() - ts)
             if not finite:
-                raise Unstable(f"non-finite velocity or density at step {sim.step}, t = {sim.t:.6g} s")
+                raise Unstable(f"non-finite velocity or non-finite/non-positive density at step "
+                               f"{sim.step}, t = {sim.t:.6g} s (dt = {sim.dt:.3g} s)")
             if dt_first is None:
                 dt_first = sim.dt_stable
             elif sim.dt_stable < tc.min_dt_ratio * dt_first:

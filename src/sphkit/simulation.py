@@ -8,7 +8,6 @@ import numpy as np
 import pluggy
 
 from . import hookspecs
-from .api import STAGES
 from .integrator import Midpoint, speed_check
 from .kernels import SUPPORT_RADIUS, kernel_id
 from .neighbors import Grid, NeighborList
@@ -82,15 +81,16 @@ class Simulation:
                 target = P[name]
                 given = ~np.isnan(values) if values.ndim == 1 else ~np.isnan(values).any(axis=1)
                 target[given] = values[given]
-        self.grid = self._grid()
-        self.nbrs = NeighborList(self.dim, self.kernel, self.h, self.grid)
+        skin = case.resolution.neighbor_skin * self.h
+        self.grid = self._grid(SUPPORT_RADIUS * self.h + skin)
+        self.nbrs = NeighborList(self.dim, self.kernel, self.h, self.grid, skin=skin)
         self.integrator = Midpoint(P)
         self.timers = {"neighbors": 0.0, **{p.name: 0.0 for p in plan.physics}}
         self.pm = pluggy.PluginManager("sphkit")
         self.pm.add_hookspecs(hookspecs)
-        # pluggy calls implementations last-registered-first: register in reverse stage order
-        # so that every hook runs the physics in the explicit order of STAGES.
-        for phys in sorted(plan.physics, key=lambda p: STAGES.index(p.stage), reverse=True):
+        # pluggy calls implementations last-registered-first: register in reverse plan order
+        # (STAGES, then name within a stage) so every hook runs the physics in that order.
+        for phys in reversed(plan.physics):
             self.pm.register(_adapter(phys, self.timers), name=phys.name)
         self.physics = {p.name: p for p in plan.physics}
         self.t = 0.0
@@ -101,18 +101,17 @@ class Simulation:
         self.dt_limits: dict[str, float] = {}
         self.reorder_every = 20
 
-    def _grid(self) -> Grid:
+    def _grid(self, radius: float) -> Grid:
         c = self.case
         lo = np.array(c.domain.lo, float)
         hi = np.array(c.domain.hi, float)
         per = list(c.domain.periodic or [False] * self.dim)
         x = self.particles["x"]
-        support = SUPPORT_RADIUS * self.h
         for a in range(self.dim):
-            if not per[a]:  # include walls outside the domain, with room for splashes
-                lo[a] = min(lo[a], x[:, a].min()) - support
-                hi[a] = max(hi[a], x[:, a].max()) + support
-        return Grid.for_domain(lo, hi, per, support)
+            if not per[a]:  # include walls outside the domain
+                lo[a] = min(lo[a], x[:, a].min()) - radius
+                hi[a] = max(hi[a], x[:, a].max()) + radius
+        return Grid.for_domain(lo, hi, per, radius)
 
     @property
     def hook(self):
@@ -125,7 +124,7 @@ class Simulation:
         """Neighbours, derived quantities and all rates at the current state."""
         P = self.particles
         t0 = time.perf_counter()
-        self.nbrs.build(P["x"])
+        self.nbrs.update(P["x"])
         self.timers["neighbors"] += time.perf_counter() - t0
         P.zero_rates()
         self.hook.sphkit_prepare(sim=self)
@@ -136,6 +135,7 @@ class Simulation:
         """Sort particles by cell for memory locality."""
         perm = self.nbrs.sort_order(self.particles["x"]).copy()
         self.particles.reorder(perm)
+        self.nbrs.invalidate()
 
     def time_step(self) -> float:
         """The smallest limit reported by the active physics, times the case's cfl factor."""
@@ -157,7 +157,7 @@ class Simulation:
         """One step, not past t_stop; False if the state became non-finite."""
         if self.step % self.reorder_every == 0:
             self.reorder()
-        self.evaluate()
+        self.integrator.begin_step(self)
         self.dt_stable = self.time_step()
         dt = min(self.dt_stable, t_stop - self.t)
         if t_stop - self.t - dt < 1e-6 * dt:

@@ -1,0 +1,54 @@
+"""Shared helpers: build cases in memory, run them into tmp directories."""
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+
+import pytest
+import yaml
+
+from sphkit.case import load_raw, validate_case
+from sphkit.plan import make_plan
+from sphkit.runner import run_plan
+
+ROOT = Path(__file__).resolve().parents[1]
+CASES = ROOT / "cases"
+
+
+def case_from(raw: dict, base_dir: Path | None = None):
+    case, offers, _ = validate_case(copy.deepcopy(raw), base_dir=base_dir)
+    return make_plan(case, offers)
+
+
+def run_raw(raw: dict, out: Path, base_dir: Path | None = None):
+    return run_plan(case_from(raw, base_dir), out, quiet=True)
+
+
+@pytest.fixture
+def case_raw():
+    """Load a case file from cases/ as a raw mapping, with optional dotted overrides."""
+    def load(name: str, **overrides):
+        sets = [f"{k.replace('__', '.')}={yaml.safe_dump(v, default_flow_style=True).strip()}"
+                for k, v in overrides.items()]
+        return load_raw(CASES / name, sets)
+    return load
+
+
+def still_water(n: int = 12, **physics) -> dict:
+    """A small isothermal single-phase box of water at rest in a closed tank, with gravity."""
+    L = 0.1
+    return {
+        "name": "still_water", "dimension": 2,
+        "domain": {"lo": [0, 0], "hi": [L, L]},
+        "resolution": {"nx": n, "kernel": "cubic_spline"},
+        "gravity": [0, -9.81],
+        "phases": {"water": {"rho0": 1000.0, "mu": 1e-3}},
+        "bodies": [
+            {"shape": "box", "lo": [0, 0], "hi": [L, L / 2], "phase": "water",
+             "pressure": f"1000*9.81*({L / 2} - y)", "temperature": 300.0},
+            {"shape": "container", "role": "wall", "lo": [0, 0], "hi": [L, L], "open_sides": ["top"]},
+        ],
+        "physics": physics,
+        "time": {"t_end": 0.01},
+        "output": {"snapshots": 2, "pictures": 0},
+    }

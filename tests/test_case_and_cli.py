@@ -1,0 +1,86 @@
+"""Case validation, --set overrides, the CLI's exit codes and messages, output safety."""
+import json
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+from conftest import CASES, still_water
+from sphkit.case import CaseError, validate_case
+from sphkit.cli import main
+
+
+def test_shipped_cases_validate(case_raw):
+    for path in sorted(CASES.glob("*.yaml")):
+        validate_case(case_raw(path.name))
+
+
+def test_out_of_range_value_names_field_and_range():
+    raw = still_water()
+    raw["resolution"]["h_over_dx"] = 5.0
+    with pytest.raises(CaseError) as err:
+        validate_case(raw)
+    msg = str(err.value)
+    assert "resolution.h_over_dx" in msg and "le 3.0" in msg
+
+
+def test_unknown_plugin_section_and_misspelled_field():
+    raw = still_water(momentm={"alpha": 0.1})
+    with pytest.raises(CaseError, match=r"physics\.momentm: unknown field"):
+        validate_case(raw)
+    raw = still_water(momentum={"alpah": 0.1})
+    with pytest.raises(CaseError, match=r"physics\.momentum\.alpah: unknown field"):
+        validate_case(raw)
+
+
+def test_body_with_unknown_phase():
+    raw = still_water()
+    raw["bodies"][0]["phase"] = "oil"
+    with pytest.raises(CaseError, match="phase 'oil' is not in phases"):
+        validate_case(raw)
+
+
+def test_set_override_changes_resolution(tmp_path, capsys):
+    code = main(["check", str(CASES / "taylor_green.yaml"), "--set", "resolution.nx=20"])
+    assert code == 0
+    out = capsys.readouterr().out
+    assert "particles: 400 (400 fluid" in out
+
+
+def test_invalid_case_exits_2_with_message(tmp_path):
+    raw = still_water()
+    raw["time"]["t_end"] = -1
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    proc = subprocess.run([sys.executable, "-m", "sphkit.cli", "check", str(path)],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2
+    assert "time.t_end" in proc.stderr and "greater than 0" in proc.stderr
+
+
+def test_existing_output_is_not_overwritten(tmp_path, capsys):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "mine.txt").write_text("keep me")
+    code = main(["run", str(CASES / "taylor_green.yaml"), "--out", str(out),
+                 "--set", "resolution.nx=8", "--set", "time.t_end=0.01", "--quiet"])
+    assert code == 2
+    assert (out / "mine.txt").read_text() == "keep me"
+    assert "--overwrite" in capsys.readouterr().err
+
+
+def test_plugins_command_lists_first_party_entry_points(capsys):
+    assert main(["plugins"]) == 0
+    out = capsys.readouterr().out
+    for name in ("continuity", "momentum", "walls", "periodic", "shifting"):
+        assert f"physics.{name}" in out
+    assert "entry point of sphkit" in out
+
+
+def test_schema_has_plugin_sections(tmp_path):
+    path = tmp_path / "schema.json"
+    assert main(["schema", "-o", str(path)]) == 0
+    schema = json.loads(path.read_text())
+    defs = json.dumps(schema)
+    assert "pressure_form" in defs and "no_slip" in defs and "column_width" in defs

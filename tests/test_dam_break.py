@@ -1,0 +1,42 @@
+"""Dam break: surge front against Koshizuka & Oka, walls never crossed, hydrostatics."""
+import numpy as np
+import pytest
+
+from conftest import run_raw, still_water
+
+
+@pytest.fixture(scope="module")
+def dam(tmp_path_factory):
+    from conftest import CASES
+    from sphkit.case import load_raw
+    raw = load_raw(CASES / "dam_break.yaml", ["resolution.dx=0.0073", "time.t_end=0.27",
+                                              "output.pictures=0", "output.snapshots=2"])
+    return run_raw(raw, tmp_path_factory.mktemp("dam"))
+
+
+def test_front_matches_koshizuka_oka(dam):
+    m = dam.metrics
+    assert m["front_mean_error"]["error"] < 0.10  # measured 0.076 at a/20
+    assert m["front_max_error"]["error"] < 0.20
+
+
+def test_no_fluid_particle_crosses_a_wall(dam):
+    P = dam.sim.particles
+    x = P["x"][P["mobile"] == 1]
+    assert x[:, 0].min() > 0.0 and x[:, 0].max() < 0.584
+    assert x[:, 1].min() > 0.0
+
+
+def test_still_water_stays_hydrostatic(tmp_path):
+    raw = still_water(n=20)
+    raw["time"]["t_end"] = 0.1
+    res = run_raw(raw, tmp_path / "out")
+    P = res.sim.particles
+    fluid = P["mobile"] == 1
+    depth = 0.05 - P["x"][fluid, 1]
+    p_exact = 1000 * 9.81 * depth
+    deep = depth > 0.02
+    rel = np.abs(P["p"][fluid][deep] - p_exact[deep]) / p_exact[deep]
+    assert rel.mean() < 0.05
+    u_free_fall = np.sqrt(2 * 9.81 * 0.05)
+    assert np.linalg.norm(P["u"][fluid], axis=1).max() < 0.05 * u_free_fall
