@@ -23,7 +23,9 @@ class Field:
     doc: str = ""
 
     def shape(self, n: int, dim: int) -> tuple[int, ...]:
-        c = dim if self.components == "dim" else int(self.components)
+        if self.components == "dim":
+            return (n, dim)  # vectors stay 2D arrays, also in 1D
+        c = int(self.components)
         return (n,) if c == 1 else (n, c)
 
 

@@ -1,0 +1,132 @@
+"""Heat conduction (the seed's energy equation without the latent-heat sink):
+
+    dT_a/dt = (1/C_p,a) sum_b m_b K_ab r_ab.grad_a W_ab / (rho_a rho_b (r_ab^2 + eta)) (T_a - T_b)
+
+K_ab = kappa_a + kappa_b (the seed) or the harmonic form 4 kappa_a kappa_b/(kappa_a + kappa_b)
+for pairs of different materials (see sphkit.operators). Walls: a wall body given a
+temperature T_w conducts into the fluid through the same operator; its particles carry the
+mirrored value 2 T_w - sum_f T_f W / sum_f W before each evaluation (as Adami et al. mirror
+the velocity for no-slip), which puts T = T_w on the wall surface; "held" keeps them at T_w,
+which measured puts the surface at the first wall layer, dx/2 too deep. A wall body without a
+temperature is adiabatic (it takes no part in the sums). dt limit 0.1 h^2 / alpha_max.
+"""
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+from pydantic import Field as F
+
+from numba import njit, prange
+
+from sphkit.api import Field, PhaseProperty, Physics, PluginConfig, hookimpl
+from sphkit.operators import MEANS, diffusion_rate
+
+
+class HeatConfig(PluginConfig):
+    conductivity_mean: Literal["arithmetic", "harmonic"] = F(
+        "arithmetic", description="pair conductivity: arithmetic kappa_a+kappa_b (seed) or harmonic")
+    wall_temperature: Literal["mirrored", "held"] = F(
+        "mirrored", description="mirrored: wall particles carry 2 T_w - (fluid average), so T_w holds at "
+                                "the wall surface; held: they carry T_w (the surface moves dx/2 into the wall)")
+    eta: float = F(0.01, gt=0.0, le=0.1, description="regulariser eta / h^2")
+
+
+def require(phases: dict, props: tuple[str, ...], used: list[str], who: str) -> None:
+    """Every phase in use has the properties a plugin needs, or a clear error naming them."""
+    for name in used:
+        for prop in props:
+            if phases[name].get(prop) is None:
+                raise ValueError(f"phases.{name}.{prop} is needed by {who}; set it in the case")
+
+
+@njit(parallel=True, cache=True)
+def mirror_wall_temperature(offsets, idx, w, mobile, couples, T_wall, T):
+    for a in prange(T.size):
+        if mobile[a] or not couples[a]:
+            continue
+        sw = 0.0
+        st = 0.0
+        for k in range(offsets[a], offsets[a + 1]):
+            b = idx[k]
+            if mobile[b] and w[k] > 0.0:
+                sw += w[k]
+                st += w[k] * T[b]
+        T[a] = 2.0 * T_wall[a] - st / sw if sw > 0.0 else T_wall[a]
+
+
+class Heat(Physics):
+    name = "heat"
+    stage = "heat"
+    summary = "heat conduction; isothermal (given T) and adiabatic walls"
+    Config = HeatConfig
+    phase_properties = {
+        "kappa": PhaseProperty(None, "thermal conductivity kappa [W/(m K)]", ge=0.0),
+        "cp": PhaseProperty(None, "specific heat capacity C_p [J/(kg K)]", ge=0.0),
+    }
+
+    @classmethod
+    def needed(cls, scene, config):
+        T = scene.values("T")
+        if T is None or np.all(np.isnan(T)):
+            return False, "no body sets a temperature"
+        lo, hi = np.nanmin(T), np.nanmax(T)
+        if hi > lo:
+            return True, f"temperatures differ in the scene ({lo:g} to {hi:g} K)"
+        return False, f"every body is at {lo:g} K: isothermal"
+
+    def fields(self, scene):
+        return [Field("T", integrated=True, doc="temperature [K]"),
+                Field("T_couples", dtype="int8", default=1,
+                      doc="1: takes part in conduction; 0: adiabatic wall particle"),
+                Field("T_wall", doc="prescribed temperature of a wall particle [K]")]
+
+    def dt_estimate(self, scene):
+        require(scene.phases, ("kappa", "cp"), scene.fluid_phases, "heat")
+        alpha = max(scene.phases[p]["kappa"] / (scene.phases[p]["rho0"] * scene.phases[p]["cp"])
+                    for p in scene.fluid_phases)
+        return 0.1 * scene.h ** 2 / alpha if alpha > 0 else None
+
+    def setup(self, sim):
+        P = sim.particles
+        T0 = sim.scene.values("T")
+        fixed = P["mobile"] == 0
+        given = ~np.isnan(T0)  # particles are still in creation order at setup
+        P["T_couples"][:] = np.where(fixed & ~given, 0, 1)
+        fluid_T = P["T"][~fixed & given]
+        P["T"][fixed & ~given] = fluid_T.mean() if fluid_T.size else 0.0  # display only
+        P["T_wall"][:] = P["T"]
+        self.mirror = self.config.wall_temperature == "mirrored" and bool((fixed & given).any())
+        used = sorted({sim.phases.names[k] for k in np.unique(P["phase"][P["T_couples"] == 1])})
+        require(sim.scene.phases, ("kappa", "cp"), used, "heat")
+        self.kappa = np.nan_to_num(sim.phases["kappa"])
+        self.cp = np.where(np.isnan(sim.phases["cp"]), 1.0, sim.phases["cp"])
+        alpha = self.kappa / (sim.phases["rho0"] * self.cp)
+        self.alpha_max = float(np.max(alpha[[sim.phases.names.index(p) for p in used]]))
+        self.mean = MEANS[self.config.conductivity_mean]
+
+    def prepare(self, sim):
+        if self.mirror:
+            P, nb = sim.particles, sim.nbrs
+            mirror_wall_temperature(nb.offsets, nb.idx, nb.w, P["mobile"], P["T_couples"],
+                                    P["T_wall"], P["T"])
+
+    def rates(self, sim):
+        P, nb = sim.particles, sim.nbrs
+        diffusion_rate(nb.offsets, nb.idx, nb.r, nb.f, P["m"], P["rho"], P["phase"], P["T"],
+                       self.kappa, False, self.cp, P["mobile"], P["T_couples"], 1.0, self.mean,
+                       self.config.eta * sim.h ** 2, P.rate("T"))
+
+    def dt_limit(self, sim):
+        return 0.1 * sim.h ** 2 / self.alpha_max if self.alpha_max > 0 else None
+
+    def thermal_energy(self, sim) -> float:
+        """sum m C_p T over the fluid [J]: conserved to round-off when every wall is adiabatic."""
+        P = sim.particles
+        fluid = P["mobile"] == 1
+        return float(np.sum(P["m"][fluid] * self.cp[P["phase"][fluid]] * P["T"][fluid]))
+
+
+@hookimpl
+def sphkit_physics():
+    return [Heat]

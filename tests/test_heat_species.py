@@ -1,0 +1,82 @@
+"""Heat conduction and vapour diffusion against erf solutions; conservation; bounds; walls."""
+import numpy as np
+import pytest
+
+from conftest import case_from, run_raw, still_water
+from sphkit.plan import format_plan
+from sphkit.simulation import Simulation
+
+
+def test_heat_conduction_1d_erf(case_raw, tmp_path):
+    res = run_raw(case_raw("heat_conduction_1d.yaml", output__pictures=0), tmp_path / "out")
+    m = res.metrics
+    assert m["T_l2_error"]["error"] < 0.01    # the issue's goal at 100 particles: < 1 % of dT
+    assert m["T_max_error"]["error"] < 0.03
+
+
+def test_species_diffusion_1d_erf_and_bounds(case_raw, tmp_path):
+    res = run_raw(case_raw("species_diffusion_1d.yaml", output__pictures=0), tmp_path / "out")
+    m = res.metrics
+    assert m["Y_l2_error"]["error"] < 0.01
+    Y = res.sim.particles["Y"]
+    assert Y.min() >= 0.0 and Y.max() <= 0.5 + 1e-12  # bounded by its initial extremes
+
+
+def test_heated_wall_erfc(case_raw, tmp_path):
+    res = run_raw(case_raw("heated_wall_2d.yaml", output__pictures=0), tmp_path / "out")
+    m = res.metrics
+    assert m["T_l2_error"]["error"] < 0.01        # measured 0.003 (mirrored wall temperature)
+    P = res.sim.particles
+    hot = (P["mobile"] == 0) & (P["T_wall"] == 500.0)
+    assert hot.sum() == 60                        # the wall body is held at T_w
+    assert np.linalg.norm(P["u"], axis=1).max() < 1e-3  # the gas stays at rest
+
+
+def test_held_wall_temperature_is_measurably_worse(case_raw, tmp_path):
+    """Holding the wall particles at T_w moves the effective surface dx/2 into the wall."""
+    held = run_raw(case_raw("heated_wall_2d.yaml", output__pictures=0,
+                            physics__heat__wall_temperature="held"), tmp_path / "held")
+    assert held.metrics["T_l2_error"]["error"] > 0.02  # measured 0.036
+
+
+def adiabatic_box(steps: int) -> dict:
+    raw = still_water(n=10)
+    raw["bodies"][0]["temperature"] = "300 + 100*x/0.1 + 50*sin(60*y)"
+    # a fast-conducting test material (alpha = 0.2 m^2/s) so that heat crosses the box
+    raw["phases"]["water"].update({"kappa": 8.36e5, "cp": 4180.0})
+    raw["bodies"][1].pop("open_sides")  # closed box, walls without temperature: adiabatic
+    raw["bodies"][0]["hi"] = [0.1, 0.1]
+    raw["bodies"][0]["pressure"] = "1000*9.81*(0.1 - y)"
+    raw["time"] = {"t_end": 1.0, "max_steps": steps, "dt": 2e-5}
+    return raw
+
+
+def test_adiabatic_box_conserves_thermal_energy_over_10000_steps(tmp_path):
+    plan = case_from(adiabatic_box(10_000))
+    assert "heat" in {p.name for p in plan.physics}
+    sim = Simulation(plan)
+    sim.setup()
+    heat = sim.physics["heat"]
+    e0 = heat.thermal_energy(sim)
+    T0 = sim.particles["T"][sim.particles["mobile"] == 1].copy()
+    while sim.step < 10_000:
+        assert sim.advance(1.0)
+    e1 = heat.thermal_energy(sim)
+    assert abs(e1 - e0) / e0 < 1e-13
+    T1 = sim.particles["T"][sim.particles["mobile"] == 1]
+    assert T1.std() < 0.5 * T0.std()  # and heat did flow inside the box
+    assert sim.particles["T_couples"][sim.particles["mobile"] == 0].max() == 0
+
+
+def test_heat_and_species_are_off_when_the_scene_does_not_need_them():
+    plan = case_from(still_water())
+    text = format_plan(plan)
+    assert "every body is at 300 K: isothermal" in text
+    assert "no vapour and no evaporating liquid" in text
+
+
+def test_missing_property_names_the_field():
+    raw = adiabatic_box(1)
+    del raw["phases"]["water"]["kappa"]
+    with pytest.raises(ValueError, match="phases.water.kappa is needed by heat"):
+        case_from(raw)  # already when the plan is made, so `sphkit check` reports it
