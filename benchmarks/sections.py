@@ -190,7 +190,54 @@ def dam_break(ctx: Context) -> dict:
     return {"rows": rows, "markdown": "\n".join(lines)}
 
 
-ALL: dict[str, Callable[[Context], dict]] = {"taylor_green": taylor_green, "dam_break": dam_break}
+# --- Diffusion: heat and species ------------------------------------------------------------
+
+def diffusion(ctx: Context) -> dict:
+    """Convergence of the heat and species cases across three resolutions."""
+    studies = [
+        ("heat_conduction_1d.yaml", "T_l2_error", "resolution.nx", [25, 50, 100], "nx"),
+        ("species_diffusion_1d.yaml", "Y_l2_error", "resolution.nx", [25, 50, 100], "nx"),
+        ("heat_interface_1d.yaml", "T_l2_error", "resolution.nx", [25, 50, 100], "nx"),
+        ("heated_wall_2d.yaml", "T_l2_error", "resolution.dx", [1e-4, 5e-5, 2.5e-5], "dx"),
+    ]
+    for case, *_ in studies:  # compile or load every kernel first
+        ctx.sphkit(case, _fresh(ctx.work / "diff_warm"), "output.pictures=0")
+    rows = []
+    for case, metric, key, values, label in studies:
+        for v in values:
+            s = ctx.sphkit(case, _fresh(ctx.work / f"diff_{case}_{v}"), f"{key}={v}", "output.pictures=0")
+            rows.append({"case": case.removesuffix(".yaml"), "resolution": f"{label} = {v:g}",
+                         "dx": s["dx"], "particles": s["particles"], "steps": s["steps"],
+                         "run_s": s["wall_s"] - s["compile_s"], "error": s["metrics"][metric]["error"],
+                         "max_error": s["metrics"][metric.replace("l2", "max")]["error"]})
+            print(rows[-1], flush=True)
+    fig, ax = plt.subplots(figsize=(6.4, 4.4), dpi=110)
+    lines = ["## Heat conduction and species diffusion", "",
+             "L2 error of the profile against the erf / erfc / two-media solutions, in units of the "
+             "initial jump; order = log2 of the error ratio per halving of dx.", "",
+             "| case | resolution | particles | steps | run s | L2 error | max error | order |",
+             "|---|---|---|---|---|---|---|---|"]
+    for case in dict.fromkeys(r["case"] for r in rows):
+        sel = [r for r in rows if r["case"] == case]
+        ax.loglog([r["run_s"] for r in sel], [r["error"] for r in sel], "o-", label=case)
+        for i, r in enumerate(sel):
+            order = "" if i == 0 else f"{np.log(sel[i - 1]['error'] / r['error']) / np.log(sel[i - 1]['dx'] / r['dx']):.2f}"
+            lines.append(f"| {case} | {r['resolution']} | {r['particles']} | {r['steps']} | {r['run_s']:.2f} | "
+                         f"{r['error']:.2e} | {r['max_error']:.2e} | {order} |")
+    ax.set_xlabel("wall time without compilation [s]")
+    ax.set_ylabel("L2 error / jump")
+    ax.set_title("Diffusion cases at three resolutions")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(ctx.docs / "benchmarks_diffusion.png")
+    plt.close(fig)
+    lines += ["", "![error against wall time](benchmarks_diffusion.png)", ""]
+    return {"rows": rows, "markdown": "\n".join(lines)}
+
+
+ALL: dict[str, Callable[[Context], dict]] = {"taylor_green": taylor_green, "dam_break": dam_break,
+                                             "diffusion": diffusion}
 
 
 def write_markdown(store: Path, path: Path) -> None:

@@ -13,7 +13,6 @@ bodies:
 physics:
   continuity: {enabled: false}
   momentum: {enabled: false}
-  heat: {conductivity_mean: arithmetic}
 analysis:
   diffusion_profile: {field: T, kind: interface, x0: 0.0, value_below: 300.0, value_above: 400.0}
 time: {t_end: 1.74}

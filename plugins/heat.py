@@ -25,7 +25,8 @@ from sphkit.operators import MEANS, diffusion_rate
 
 class HeatConfig(PluginConfig):
     conductivity_mean: Literal["arithmetic", "harmonic"] = F(
-        "arithmetic", description="pair conductivity: arithmetic kappa_a+kappa_b (seed) or harmonic")
+        "harmonic", description="pair conductivity: harmonic 4 k_a k_b/(k_a+k_b) (measured right at a "
+                                "material interface) or arithmetic k_a+k_b (the seed); equal for one material")
     wall_temperature: Literal["mirrored", "held"] = F(
         "mirrored", description="mirrored: wall particles carry 2 T_w - (fluid average), so T_w holds at "
                                 "the wall surface; held: they carry T_w (the surface moves dx/2 into the wall)")

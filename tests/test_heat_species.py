@@ -80,3 +80,14 @@ def test_missing_property_names_the_field():
     del raw["phases"]["water"]["kappa"]
     with pytest.raises(ValueError, match="phases.water.kappa is needed by heat"):
         case_from(raw)  # already when the plan is made, so `sphkit check` reports it
+
+
+def test_harmonic_mean_is_right_at_a_material_interface(case_raw, tmp_path):
+    """Water | n-heptane (conductivities 0.6 | 0.12): the two-media erf solution."""
+    errors = {}
+    for mean in ("harmonic", "arithmetic"):
+        raw = case_raw("heat_interface_1d.yaml", output__pictures=0,
+                       physics__heat__conductivity_mean=mean)
+        errors[mean] = run_raw(raw, tmp_path / mean).metrics["T_l2_error"]["error"]
+    assert errors["harmonic"] < 0.002        # measured 0.0006
+    assert errors["arithmetic"] > 0.005      # measured 0.008: the seed's sum is wrong here
