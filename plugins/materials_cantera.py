@@ -1,6 +1,7 @@
 """Material backend `cantera`: the saturation curve from Cantera's PureFluid objects (Water,
 Heptane, Nitrogen). Cantera has no liquid transport: viscosity, conductivity, surface tension
-and diffusivities come from the named fallback backend, and the plan says so."""
+and diffusivities come from the named fallback backend, and the plan says so.
+A saturation range that starts below the triple point starts at it instead."""
 from __future__ import annotations
 
 import numpy as np
@@ -34,7 +35,7 @@ class CanteraBackend(Backend):
         pf = getattr(ct, _FACTORIES[fluid.cantera])()
         where = f"cantera {_FACTORIES[fluid.cantera]}"
         props = dict(base.properties)
-        sources = {k: f"{s} (fallback {fallback.name}: Cantera has no liquid transport)"
+        sources = {k: f"{s} (fallback {fallback.name}: Cantera PureFluid has no transport properties)"
                    for k, s in base.sources.items()}
         if fluid.state == "liquid":
             pf.TQ = T_ref, 0.0
@@ -48,6 +49,7 @@ class CanteraBackend(Backend):
             sources[k] = at
         sat = None
         if fluid.state == "liquid":
+            T_grid = np.linspace(max(T_grid[0], pf.min_temp + 1e-6), T_grid[-1], T_grid.size)
             p = np.empty_like(T_grid)
             h = np.empty_like(T_grid)
             if T_grid[-1] >= pf.critical_temperature:

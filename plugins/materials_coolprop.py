@@ -1,5 +1,6 @@
 """Material backend `coolprop`: properties at a reference state and the saturation curve
-from CoolProp's low-level AbstractState (HEOS), built once per fluid at set-up."""
+from CoolProp's low-level AbstractState (HEOS), built once per fluid at set-up.
+A saturation range that starts below the triple point starts at it instead."""
 from __future__ import annotations
 
 import numpy as np
@@ -55,6 +56,7 @@ class CoolPropBackend(Backend):
             st.update(CoolProp.PQ_INPUTS, p_ref, 0.0)
             props["T_B"] = st.T()
             sources["T_B"] = f"{where}, saturation temperature at {p_ref:g} Pa"
+            T_grid = np.linspace(max(T_grid[0], st.Ttriple()), T_grid[-1], T_grid.size)
             p = np.empty_like(T_grid)
             h = np.empty_like(T_grid)
             t_crit = st.T_critical()

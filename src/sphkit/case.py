@@ -12,9 +12,11 @@ from pathlib import Path
 from typing import Any, Literal
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, ValidationError, create_model, model_validator
+from pydantic import (BaseModel, ConfigDict, Field, PositiveFloat, PrivateAttr, ValidationError,
+                      create_model, model_validator)
 
-from .plugins import Offer, discover
+from .materials import MaterialError, MaterialsSection, phase_properties_from, resolve_materials
+from .plugins import Offer, discover, material_backends
 
 Scalar = float | str  # a number or an expression in x, y, z and the case parameters
 
@@ -135,10 +137,18 @@ class CaseBase(Strict):
     resolution: Resolution
     gravity: list[float] | None = Field(None, description="body acceleration [m/s^2]")
     bodies: list[Body] = Field(min_length=1)
+    materials: MaterialsSection | None = Field(
+        None, description="fluids of the phases and the backends that supply them")
     plugins: list[str] = Field(default_factory=list,
                                description="extra plugin modules or .py files")
     time: TimeControl
     output: Output = Field(default_factory=Output)
+    _materials: dict = PrivateAttr(default_factory=dict)
+
+    @property
+    def resolved_materials(self) -> dict:
+        """Phase name -> sphkit.materials.Material, as the backends resolved them."""
+        return self._materials
 
     @model_validator(mode="after")
     def _consistent(self):
@@ -266,12 +276,44 @@ def validate_case(raw: dict, base_dir: Path | None = None):
         pm, offers = discover(extra, base_dir)
     except (ImportError, FileNotFoundError, TypeError, ValueError) as exc:
         raise CaseError(str(exc)) from exc
+    raw = copy.deepcopy(raw)
+    materials = _apply_materials(raw, offers, pm)
     model = case_model(offers)
     try:
-        case = model.model_validate(copy.deepcopy(raw))
+        case = model.model_validate(raw)
     except ValidationError as exc:
         raise CaseError(format_errors(exc, model)) from None
+    case._materials = materials
     return case, offers, pm
+
+
+def _apply_materials(raw: dict, offers: dict[str, Offer], pm) -> dict:
+    """Resolve `materials:` through the backends and fill the phases' properties from it.
+
+    Values written in `phases:` win over the material's; the plan reports each source.
+    """
+    if not raw.get("materials"):
+        return {}
+    try:
+        section = MaterialsSection.model_validate(raw["materials"])
+        materials = resolve_materials(section, material_backends(pm))
+        wanted = {"rho0"} | {k for o in offers.values() for k in o.cls.phase_properties}
+        values = phase_properties_from(materials, wanted)
+    except ValidationError as exc:
+        raise CaseError(format_errors(exc).replace("  ", "  materials.", 1)) from None
+    except MaterialError as exc:
+        raise CaseError(str(exc)) from None
+    phases = raw.get("phases") or {}
+    raw["phases"] = phases
+    for phase, props in values.items():
+        entry = phases.get(phase) or {}
+        phases[phase] = entry
+        for key, value in props.items():
+            if key in entry:
+                materials[phase].sources[key] = f"case file (phases.{phase}.{key})"
+            else:
+                entry[key] = value
+    return materials
 
 
 def case_json(case: BaseModel) -> str:

@@ -6,6 +6,8 @@ import json
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from .case import CaseError, case_model, load_case
 from .plan import format_plan, make_plan
 from .plugins import discover
@@ -66,6 +68,64 @@ def cmd_schema(args) -> int:
     return EXIT_OK
 
 
+def _backends():
+    from .materials import fluids
+    from .plugins import material_backends
+    pm, _ = discover()
+    return material_backends(pm), fluids()
+
+
+def cmd_materials(args) -> int:
+    from .materials import MaterialError, canonical, resolve_materials, MaterialsSection
+    backends, known = _backends()
+    if args.action is None:
+        print("material backends (hook sphkit_material_backends):")
+        for name, (b, source) in sorted(backends.items()):
+            ok, why = b.available()
+            have = [f for f, ff in known.items() if b.has(ff)]
+            state = "" if ok else f"  [unavailable: {why}]"
+            print(f"  {name:<9} {b.summary}{state}\n      from {source}\n      fluids: {', '.join(have)}")
+        return EXIT_OK
+    if args.action != "show" or not args.fluid:
+        print("sphkit: usage: sphkit materials [show FLUID [--backend B ...] [--plot FILE.png]]",
+              file=sys.stderr)
+        return EXIT_BAD_INPUT
+    try:
+        fluid = canonical(args.fluid)
+    except MaterialError as exc:
+        print(f"sphkit: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    chosen = args.backend or [n for n, (b, _) in sorted(backends.items())
+                              if b.has(known[fluid]) and b.available()[0]]
+    curves = {}
+    for name in chosen:
+        section = MaterialsSection.model_validate({"phase": {"fluid": fluid, "backend": name},
+                                                   "saturation_range": tuple(args.range)})
+        try:
+            mat = resolve_materials(section, backends)["phase"]
+        except MaterialError as exc:
+            print(f"sphkit: {str(exc).replace('materials.phase.', '')}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        print(f"{fluid} ({mat.state}) from backend {name}:")
+        for key, value in mat.properties.items():
+            print(f"  {key:<6} = {value:<12.6g} {mat.sources[key]}")
+        for other, (value, src) in mat.vapour_diffusivity.items():
+            print(f"  D_vapour[{other}] = {value:g} m^2/s  {src}")
+        if mat.saturation is not None:
+            sat = mat.saturation
+            T = np.linspace(max(sat.T0, 280.0), min(sat.T_max, 380.0), 6)
+            p, h = sat.at(T)
+            print("  saturation curve:  T [K]   p_sat [Pa]   h_v [J/kg]")
+            for t, pp, hh in zip(T, p, h):
+                print(f"                   {t:7.2f}  {pp:11.5g}  {hh:11.5g}")
+            curves[name] = sat
+    if args.plot and curves:
+        from .output.pictures import saturation_plot
+        saturation_plot(Path(args.plot), fluid, curves)
+        print(f"wrote {args.plot}")
+    return EXIT_OK
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="sphkit", description="SPH of evaporating multiphase flows")
     sub = p.add_subparsers(dest="command", required=True)
@@ -84,6 +144,14 @@ def build_parser() -> argparse.ArgumentParser:
     c = with_case(sub.add_parser("check", help="validate a case and print its plan"))
     c.set_defaults(func=cmd_check)
     sub.add_parser("plugins", help="list the physics found and where from").set_defaults(func=cmd_plugins)
+    m = sub.add_parser("materials", help="list material backends, or show a fluid")
+    m.add_argument("action", nargs="?", choices=["show"], help="show FLUID")
+    m.add_argument("fluid", nargs="?", help="fluid name or alias")
+    m.add_argument("--backend", action="append", help="backend(s) to show (default: all that have it)")
+    m.add_argument("--plot", help="PNG file: p_sat(T) of the chosen backends on one figure")
+    m.add_argument("--range", nargs=2, type=float, default=[250.0, 450.0], metavar=("T_LO", "T_HI"),
+                   help="saturation table range [K]")
+    m.set_defaults(func=cmd_materials)
     s = sub.add_parser("schema", help="JSON Schema of case files with the installed plugins")
     s.add_argument("--output", "-o", help="write to a file instead of stdout")
     s.set_defaults(func=cmd_schema)

@@ -111,6 +111,10 @@ class SaturationTable:
     source: str
 
     @property
+    def inv_dT(self) -> float:
+        return 1.0 / self.dT
+
+    @property
     def T_max(self) -> float:
         return self.T0 + self.dT * (self.p_sat.size - 1)
 
@@ -123,14 +127,14 @@ class SaturationTable:
         out_p = np.empty_like(T)
         out_h = np.empty_like(T)
         for i, t in enumerate(T):
-            out_p[i], out_h[i] = interpolate(self.T0, self.dT, self.p_sat, self.h_v, t)
+            out_p[i], out_h[i] = interpolate(self.T0, self.inv_dT, self.p_sat, self.h_v, t)
         return out_p, out_h
 
 
 @njit(cache=True, inline="always")
-def interpolate(T0, dT, p_sat, h_v, T):
-    """Linear interpolation on the uniform grid; NaN outside it (the caller reports)."""
-    s = (T - T0) / dT
+def interpolate(T0, inv_dT, p_sat, h_v, T):
+    """Linear interpolation on the uniform grid (spacing 1/inv_dT); NaN outside it."""
+    s = (T - T0) * inv_dT
     i = int(math.floor(s))
     if i < 0 or i >= p_sat.size - 1:
         if i == p_sat.size - 1 and s == i:
@@ -191,3 +195,100 @@ def saturation_grid(T_lo: float, T_hi: float, n: int = 2001) -> np.ndarray:
 def table_from(T: np.ndarray, p: np.ndarray, h: np.ndarray, source: str) -> SaturationTable:
     return SaturationTable(float(T[0]), float(T[1] - T[0]), np.ascontiguousarray(p, float),
                            np.ascontiguousarray(h, float), source)
+
+
+# --- the case section and its resolution into phase properties ------------------------------
+
+class MaterialChoice(BaseModel):
+    """One phase's fluid and the backend that supplies it."""
+
+    model_config = ConfigDict(extra="forbid")
+    fluid: str = Field(description="fluid name or alias, e.g. n-heptane, isooctane, N2")
+    backend: str = Field("table", description="table | coolprop | cantera | a plugin's backend")
+    fallback: str = Field("table", description="backend for what `backend` cannot give")
+
+
+class MaterialsSection(BaseModel):
+    """`materials:` of a case: phase name -> MaterialChoice, or the pair shorthand."""
+
+    model_config = ConfigDict(extra="allow")
+    pair: str | None = Field(None, description="liquid/gas pair, e.g. water/air: phases `liquid` and `gas`")
+    backend: str = Field("table", description="backend of the pair shorthand")
+    fallback: str = Field("table", description="fallback backend of the pair shorthand")
+    T_ref: float = Field(293.15, gt=0, description="reference temperature of constant properties [K]")
+    p_ref: float = Field(P_ATM, gt=0, description="ambient pressure [Pa]")
+    saturation_range: tuple[float, float] = Field((250.0, 450.0), description="T range of the saturation table [K]")
+
+    def choices(self) -> dict[str, MaterialChoice]:
+        out: dict[str, MaterialChoice] = {}
+        if self.pair:
+            key = next((k for k in pairs() if _key(k) == _key(self.pair)), None)
+            if key is None:
+                liquid, _, gas = self.pair.partition("/")
+                if not gas:
+                    raise MaterialError(f"materials.pair {self.pair!r}: write LIQUID/GAS; "
+                                        f"known pairs: {', '.join(pairs())}")
+                spec = {"liquid": liquid, "gas": gas}
+            else:
+                spec = pairs()[key]
+            for phase, fluid in spec.items():
+                out[phase] = MaterialChoice(fluid=fluid, backend=self.backend, fallback=self.fallback)
+        for phase, value in (self.__pydantic_extra__ or {}).items():
+            try:
+                out[phase] = MaterialChoice.model_validate(value)
+            except ValidationError as exc:
+                first = exc.errors()[0]
+                raise MaterialError(f"materials.{phase}.{'.'.join(map(str, first['loc']))}: {first['msg']}") from None
+        return out
+
+
+def resolve_materials(section: MaterialsSection, backends: dict[str, tuple[Backend, str]]) -> dict[str, Material]:
+    """Every phase of the section through its backend, with errors that name the fix."""
+    T_grid = saturation_grid(*section.saturation_range)
+    out = {}
+    for phase, choice in section.choices().items():
+        where = f"materials.{phase}"
+        try:
+            fluid = fluids()[canonical(choice.fluid)]
+        except MaterialError as exc:
+            raise MaterialError(f"{where}.fluid: {exc}") from None
+        backend = _backend(backends, choice.backend, f"{where}.backend")
+        fallback = _backend(backends, choice.fallback, f"{where}.fallback")
+        if not backend.has(fluid):
+            having = [n for n, (b, _) in backends.items() if b.has(fluid) and b.available()[0]]
+            raise MaterialError(f"{where}.backend: {choice.backend} has no fluid {fluid.name!r}; "
+                                f"backends that have it: {', '.join(having)}")
+        out[phase] = backend.resolve(fluid, section.T_ref, section.p_ref, T_grid,
+                                     fallback if fallback is not backend else None)
+    return out
+
+
+def _backend(backends, name: str, where: str) -> Backend:
+    if name not in backends:
+        raise MaterialError(f"{where}: unknown backend {name!r}; installed: {', '.join(sorted(backends))}")
+    backend = backends[name][0]
+    ok, why = backend.available()
+    if not ok:
+        raise MaterialError(f"{where}: backend {name!r} cannot run here: {why}")
+    return backend
+
+
+def phase_properties_from(materials: dict[str, Material], wanted: set[str]) -> dict[str, dict[str, float]]:
+    """Per-phase property values for the case's `phases`, limited to the names plugins declare.
+
+    A gas phase gets `D_vapour`, the diffusivity of the vapour of the section's liquid.
+    """
+    liquids = [m.fluid for m in materials.values() if m.state == "liquid"]
+    out: dict[str, dict[str, float]] = {}
+    for phase, mat in materials.items():
+        props = {k: v for k, v in mat.properties.items() if k in wanted}
+        if mat.state == "gas" and "D_vapour" in wanted and liquids:
+            d = mat.vapour_diffusivity.get(liquids[0])
+            if d is None:
+                raise MaterialError(f"materials.{phase}: {mat.fluid} has no vapour diffusivity for "
+                                    f"{liquids[0]}; add it to materials/{mat.fluid}.yaml or set "
+                                    f"phases.{phase}.D_vapour")
+            props["D_vapour"] = d[0]
+            mat.sources["D_vapour"] = d[1]
+        out[phase] = props
+    return out

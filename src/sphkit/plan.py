@@ -99,6 +99,16 @@ def format_plan(plan: Plan) -> str:
     if plan.dt_estimate:
         lines.append(f"time: t_end = {c.time.t_end:g} s, dt ~ {plan.dt_estimate:.3g} s, "
                      f"~{plan.steps_estimate} steps, ~{plan.steps_estimate * plan.n_particles:.3g} particle-steps")
+    for phase, mat in c.resolved_materials.items():
+        lines.append(f"material {phase}: {mat.fluid} ({mat.state}) via backend {mat.backend}")
+        for key, value in mat.properties.items():
+            shown = s.phases.get(phase, {}).get(key, value) if key in s.phases.get(phase, {}) else value
+            lines.append(f"    {key:<9} = {shown:<12.6g} from {mat.sources.get(key, '?')}")
+        if "D_vapour" in mat.sources:
+            lines.append(f"    {'D_vapour':<9} = {s.phases[phase].get('D_vapour'):<12.6g} from {mat.sources['D_vapour']}")
+        if mat.saturation is not None:
+            sat = mat.saturation
+            lines.append(f"    saturation: {sat.T0:g}..{sat.T_max:g} K, {sat.p_sat.size} points, from {sat.source}")
     lines.append("physics and analyses (stage order):")
     for d in plan.decisions:
         mark = "ON " if d.active else "off"

@@ -43,6 +43,18 @@ def _load_module(spec: str, base_dir: Path | None):
         raise ImportError(f"plugins: cannot import {spec!r}: {exc}") from exc
 
 
+def material_backends(pm: pluggy.PluginManager) -> dict[str, tuple[object, str]]:
+    """Material backends offered through `sphkit_material_backends`, with where they came from."""
+    sources = {id(p): f"entry point of {d.project_name} ({p.__name__})" for p, d in pm.list_plugin_distinfo()}
+    out: dict[str, tuple[object, str]] = {}
+    for impl in pm.hook.sphkit_material_backends.get_hookimpls():
+        for backend in impl.function() or []:
+            if not getattr(backend, "name", ""):
+                raise TypeError(f"{impl.plugin_name}: a material backend needs a name")
+            out[backend.name] = (backend, sources.get(id(impl.plugin), f"case plugin {impl.plugin_name}"))
+    return out
+
+
 def discover(extra: list[str] | tuple[str, ...] = (), base_dir: Path | None = None
              ) -> tuple[pluggy.PluginManager, dict[str, Offer]]:
     """Global plugin manager with installed and case-named modules, and the physics offered."""

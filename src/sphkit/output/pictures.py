@@ -63,3 +63,20 @@ def series_plot(path: Path, name: str, series: dict[str, np.ndarray]) -> None:
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
+
+
+def saturation_plot(path: Path, fluid: str, curves: dict) -> None:
+    """p_sat(T) of several backends' saturation tables on one semilog figure."""
+    fig, ax = plt.subplots(figsize=(6.4, 4.2), dpi=110)
+    for name, sat in curves.items():
+        T = sat.T0 + sat.dT * np.arange(sat.p_sat.size)
+        ax.semilogy(T, sat.p_sat, label=f"{name}: {sat.source}")
+    ax.axhline(101325.0, color="0.6", lw=0.8, ls=":")
+    ax.set_xlabel("T [K]")
+    ax.set_ylabel("p_sat [Pa]")
+    ax.set_title(f"saturation pressure of {fluid}")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
