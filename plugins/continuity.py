@@ -21,11 +21,16 @@ from sphkit.api import Field, PhaseProperty, Physics, PluginConfig, hookimpl
 
 
 class ContinuityConfig(PluginConfig):
-    form: Literal["mass", "volume"] = F("mass", description="mass: the seed's sum m_b u_ab.gradW; volume: rho_a sum V_b u_ab.gradW")
+    form: Literal["auto", "mass", "volume"] = F(
+        "auto", description="mass: the seed's sum m_b u_ab.gradW; volume: rho_a sum V_b u_ab.gradW "
+                            "(no smoothing across a density jump); auto: volume with two fluid phases, else mass")
     delta: float = F(0.1, ge=0.0, le=1.0, description="delta-SPH density diffusion coefficient (0: off)")
     sound_speed_factor: float = F(10.0, ge=1.0, le=100.0,
                                   description="auto sound speed c = factor x reference speed")
     eta: float = F(0.01, gt=0.0, le=0.1, description="regulariser eta / h^2")
+    sound_speed_rule: Literal["common_speed", "common_stiffness"] = F(
+        "common_stiffness", description="auto sound speeds: common_speed, c = factor U_ref in every phase; "
+                                    "common_stiffness, c_k = sqrt(B / rho_k) with B = rho_heavy (factor U_ref)^2")
 
 
 @njit(parallel=True, cache=True)
@@ -87,16 +92,32 @@ class Continuity(Physics):
                 Field("p", doc="pressure [Pa]")]
 
     def reference_speed(self, scene) -> float:
-        """Largest speed the flow can reach: initial speed or free fall over the fluid height."""
+        """Largest speed the flow can reach: the initial speed, free fall over the fluid
+        height, or the capillary speed sqrt(sigma / (rho_l L)) of the smallest liquid body."""
         g = float(np.linalg.norm(scene.gravity))
         height = 0.0
         if g > 0:
             axis = int(np.argmax(np.abs(scene.gravity)))
             height = float(scene.fluid_extent[axis])
-        return max(scene.max_speed, np.sqrt(2.0 * g * height))
+        u = max(scene.max_speed, np.sqrt(2.0 * g * height))
+        for name in scene.fluid_phases:
+            props = scene.phases[name]
+            sigma = props.get("sigma") or 0.0
+            if sigma > 0 and len(scene.fluid_phases) > 1 and name in scene.phase_extent:
+                size = float(np.min(scene.phase_extent[name]))
+                u = max(u, np.sqrt(sigma / (props["rho0"] * size)))
+        return u
 
     def sound_speeds(self, scene) -> dict[str, float]:
+        """c of every phase: given, or factor x U_ref in every phase ("common_speed"), or from
+        one stiffness B = rho_heavy (factor U_ref)^2 shared by all phases, c_k = sqrt(B / rho_k)
+        ("common_stiffness": the same relative density change per pressure in every phase, at
+        a gas time step sqrt(rho_l / rho_g) times smaller)."""
         u_ref = self.reference_speed(scene)
+        fluid = scene.fluid_phases or list(scene.phases)
+        heavy = max(fluid, key=lambda p: scene.phases[p]["rho0"])
+        c_heavy = self.config.sound_speed_factor * u_ref
+        B = scene.phases[heavy]["rho0"] * c_heavy ** 2
         out = {}
         for name, props in scene.phases.items():
             c = props.get("sound_speed")
@@ -104,9 +125,14 @@ class Continuity(Physics):
                 if u_ref <= 0:
                     raise ValueError(f"phases.{name}.sound_speed: cannot choose it automatically "
                                      "(nothing moves and there is no gravity); set it in the case")
-                c = self.config.sound_speed_factor * u_ref
+                c = np.sqrt(B / props["rho0"]) if self.config.sound_speed_rule == "common_stiffness" else c_heavy
             out[name] = float(c)
         return out
+
+    def resolved_form(self, scene) -> str:
+        if self.config.form == "auto":
+            return "volume" if len(scene.fluid_phases) > 1 else "mass"
+        return self.config.form
 
     def plan_notes(self, scene):
         u_ref = self.reference_speed(scene)
@@ -143,7 +169,7 @@ class Continuity(Physics):
         P, nb, cfg = sim.particles, sim.nbrs, self.config
         continuity_rates(nb.offsets, nb.idx, nb.rij, nb.r, nb.f, P["u"], P["m"], P["rho"],
                          P["phase"], P["mobile"], sim.phases["c"], sim.phases["rho0"],
-                         sim.gravity, cfg.form == "volume", cfg.delta, sim.h,
+                         sim.gravity, self.resolved_form(sim.scene) == "volume", cfg.delta, sim.h,
                          cfg.eta * sim.h ** 2, P.rate("rho"))
 
     def dt_limit(self, sim):

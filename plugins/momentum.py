@@ -9,6 +9,14 @@ where p_a >= 0 and (p_b - p_a)/(rho_a rho_b) where p_a < 0. The viscous term is 
 al. (1997). Pi_ab = -alpha c_ab h u_ab.r_ab / (rho_ab (r^2 + eta)) on approach (Monaghan 1992).
 Fixed particles present the velocity in the field `u_bc` (if a wall plugin provides it) to
 the viscous term, so walls can be no-slip.
+
+The multiphase form (Hu & Adams, JCP 213, 2006), the default where the scene has two fluid
+phases, sums volumes instead of densities, so a density jump of 1000 is not smoothed:
+
+    du_a/dt = g - (1/m_a) sum_b (V_a^2 + V_b^2) [ p~_ab F_ab r_ab - eta~_ab F_ab u_ab ] + Pi term
+    p~_ab = (rho_b p_a + rho_a p_b)/(rho_a + rho_b),  eta~_ab = 2 mu_a mu_b/(mu_a + mu_b)
+
+with V = m/rho and F = W'(r)/r; next to a wall particle p~ = (p_a + p_b)/2.
 """
 from __future__ import annotations
 
@@ -20,19 +28,23 @@ from pydantic import Field as F
 
 from sphkit.api import Field, PhaseProperty, Physics, PluginConfig, hookimpl
 
-FORMS = {"seed": 0, "monaghan": 1, "tic": 2}
+FORMS = {"seed": 0, "monaghan": 1, "tic": 2, "hu_adams": 3}
 
 
 class MomentumConfig(PluginConfig):
-    pressure_form: Literal["seed", "monaghan", "tic"] = F(
-        "seed", description="pressure term: seed (p_a+p_b)/(rho_a rho_b), monaghan, or tic")
+    pressure_form: Literal["auto", "seed", "monaghan", "tic", "hu_adams"] = F(
+        "auto", description="pressure and viscous terms: seed (p_a+p_b)/(rho_a rho_b), monaghan, tic, "
+                            "or hu_adams (multiphase volume form); auto: hu_adams with two fluid phases, else seed")
     alpha: float = F(0.0, ge=0.0, le=2.0, description="Monaghan artificial viscosity alpha")
     eta: float = F(0.01, gt=0.0, le=0.1, description="regulariser eta / h^2")
+    interface_repulsion: float = F(0.5, ge=0.0, le=10.0,
+                                   description="hu_adams form: extra pressure eps * p_background between "
+                                               "particles of different phases (keeps the phases from mixing)")
 
 
 @njit(parallel=True, cache=True)
 def momentum_rates(offsets, idx, rij, r, f, u, u_visc, m, rho, p, phase, mobile, mu, c, g,
-                   form, alpha, h, eta2, du):
+                   form, alpha, h, eta2, p_int, du):
     n, dim = u.shape
     for a in prange(n):
         if not mobile[a]:
@@ -55,6 +67,16 @@ def momentum_rates(offsets, idx, rij, r, f, u, u_visc, m, rho, p, phase, mobile,
             else:
                 pab = (p[a] + p[b]) / rr
             r2 = r[k] * r[k]
+            va = m[a] / rho[a]  # assigned unconditionally: numba's parfor needs it so
+            vb = m[b] / rho[b]
+            if form == 3:  # Hu & Adams: inter-particle pressure and viscosity, volume weights
+                if mobile[b]:
+                    pab = (rho[b] * p[a] + rho[a] * p[b]) / (rho[a] + rho[b])
+                    if kb != ka:
+                        pab += p_int
+                else:
+                    pab = 0.5 * (p[a] + p[b])
+                pab *= (va * va + vb * vb) / (m[a] * m[b])  # so that fp = -m_b * pab * F below
             rx = rij[k, 0]
             ry = rij[k, 1] if dim > 1 else 0.0
             rz = rij[k, 2] if dim > 2 else 0.0
@@ -66,7 +88,12 @@ def momentum_rates(offsets, idx, rij, r, f, u, u_visc, m, rho, p, phase, mobile,
             if alpha > 0.0 and udotr < 0.0:
                 mu_ab = h * udotr / (r2 + eta2)
                 pi_ab = -alpha * 0.5 * (c[ka] + c[kb]) * mu_ab / (0.5 * (rho[a] + rho[b]))
-            visc = m[b] * (mu[ka] + mu[kb]) * fk * r2 / (rr * (r2 + eta2))
+            if form == 3:
+                mab = mu[ka] + mu[kb]
+                eta_ab = 2.0 * mu[ka] * mu[kb] / mab if mab > 0.0 else 0.0
+                visc = (va * va + vb * vb) / m[a] * eta_ab * fk
+            else:
+                visc = m[b] * (mu[ka] + mu[kb]) * fk * r2 / (rr * (r2 + eta2))
             fp = -m[b] * (pab + pi_ab) * fk
             ax += fp * rx + visc * (u[a, 0] - u_visc[b, 0])
             if dim > 1:
@@ -119,7 +146,18 @@ class Momentum(Physics):
     def setup(self, sim):
         self.mu = np.nan_to_num(sim.phases["mu"])
         self.nu_max = self._nu_max(sim.scene.phases)
-        self.form = FORMS[self.config.pressure_form]
+        self.form = FORMS[self.resolved_form(sim.scene)]
+        p_r = sim.phases["p_r"] if "p_r" in sim.phases else np.zeros(1)
+        self.p_interface = self.config.interface_repulsion * float(np.max(np.abs(p_r)))
+
+    def resolved_form(self, scene) -> str:
+        form = self.config.pressure_form
+        if form == "auto":
+            form = "hu_adams" if len(scene.fluid_phases) > 1 else "seed"
+        return form
+
+    def plan_notes(self, scene):
+        return [f"pressure/viscous form: {self.resolved_form(scene)}"]
 
     def rates(self, sim):
         P, nb = sim.particles, sim.nbrs
@@ -128,7 +166,7 @@ class Momentum(Physics):
         momentum_rates(nb.offsets, nb.idx, nb.rij, nb.r, nb.f, P["u"], u_visc, P["m"],
                        P["rho"], P["p"], P["phase"], P["mobile"], self.mu, c, sim.gravity,
                        self.form, self.config.alpha, sim.h, self.config.eta * sim.h ** 2,
-                       P.rate("u"))
+                       self.p_interface, P.rate("u"))
 
     def dt_limit(self, sim):
         P = sim.particles

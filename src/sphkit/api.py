@@ -90,7 +90,7 @@ class Scene:
     initial: dict[str, np.ndarray]  # per-particle values that bodies set ("u", "T", ...)
     sections: set[str]  # "physics.<name>" / "analysis.<name>" present in the case
     t_end: float
-    wall_fields: dict[str, np.ndarray] = field(default_factory=dict)
+    phase_extent: dict[str, np.ndarray] = field(default_factory=dict)  # bounding box size per fluid phase
 
     def values(self, name: str) -> np.ndarray | None:
         """Initial values the bodies give for a field, or None if none does."""

@@ -68,6 +68,15 @@ def body_points(body, dim: int, dx: float, anchor: np.ndarray) -> np.ndarray:
     return pts[~inside]
 
 
+def inside(body, pts: np.ndarray) -> np.ndarray:
+    """Which points lie in a body's region (containers enclose nothing)."""
+    if body.shape == "box":
+        return np.all((pts >= np.array(body.lo)) & (pts < np.array(body.hi)), axis=1)
+    if body.shape in ("circle", "sphere"):
+        return np.sum((pts - np.array(body.center)) ** 2, axis=1) < body.radius ** 2
+    return np.zeros(len(pts), dtype=bool)
+
+
 @dataclass
 class Layout:
     """Particle positions and what each body set, before fields are allocated."""
@@ -80,7 +89,11 @@ class Layout:
 
 
 def build_layout(case) -> Layout:
-    """Place every body's particles and evaluate their initial values."""
+    """Place every body's particles and evaluate their initial values.
+
+    A later body replaces the particles of earlier bodies in its region, so a drop can be
+    placed inside a gas that fills the domain.
+    """
     dim, dx = case.dimension, case.dx
     anchor = np.array(case.domain.lo, float)
     phase_names = list(case.phases)
@@ -90,6 +103,11 @@ def build_layout(case) -> Layout:
     count = 0
     for i, b in enumerate(case.bodies):
         pts = body_points(b, dim, dx, anchor)
+        if b.role == "fluid":  # fluid lives in the domain: a drop centred on a wall is a cap
+            lo, hi = np.array(case.domain.lo), np.array(case.domain.hi)
+            pts = pts[np.all((pts >= lo) & (pts < hi), axis=1)]
+        if i > 0 and b.shape != "container":
+            xs, phases, mobiles, bodies, values, count = _carve(b, xs, phases, mobiles, bodies, values)
         if pts.shape[0] == 0:
             raise CaseError(f"bodies.{i} ({b.name or b.shape}) holds no particle at dx={dx:g}; "
                             f"enlarge it or refine the resolution")
@@ -121,6 +139,24 @@ def build_layout(case) -> Layout:
     return Layout(x, np.concatenate(phases), np.concatenate(mobiles), np.concatenate(bodies), initial)
 
 
+def _carve(body, xs, phases, mobiles, bodies, values):
+    """Drop earlier particles that lie inside `body`; keep the value chunks aligned."""
+    x = np.concatenate(xs)
+    keep = ~inside(body, x)
+    if keep.all():
+        return xs, phases, mobiles, bodies, values, x.shape[0]
+    new_values = {}
+    for name, chunks in values.items():
+        kept = []
+        for start, v in chunks:
+            k = keep[start:start + v.shape[0]]
+            new_start = int(keep[:start].sum())
+            kept.append((new_start, v[k]))
+        new_values[name] = kept
+    cat = lambda arrs: [np.concatenate(arrs)[keep]]  # noqa: E731
+    return cat(xs), cat(phases), cat(mobiles), cat(bodies), new_values, int(keep.sum())
+
+
 def make_scene(case, layout: Layout) -> Scene:
     """Summarise what the case puts in the domain, for the plugins' needed() decisions."""
     fluid = layout.mobile == 1
@@ -141,4 +177,6 @@ def make_scene(case, layout: Layout) -> Scene:
         gravity=np.array(case.gravity or [0.0] * case.dimension, float),
         max_speed=speed, fluid_extent=extent, initial=layout.initial, sections=sections,
         t_end=case.time.t_end,
+        phase_extent={names[k]: np.ptp(layout.x[fluid & (layout.phase == k)], axis=0) + case.dx
+                      for k in np.unique(layout.phase[fluid])},
     )

@@ -1,0 +1,23 @@
+# A square of viscous liquid (rho 1000, sigma of water, mu 0.2 Pa s: Ohnesorge ~ 1, so it
+# relaxes within a few capillary times) in air relaxes to a circle of radius L/sqrt(pi).
+# Laplace jump sigma/R in 2D. Periodic box of side 2L. nx = 71 gives 40 particles across the
+# circle's diameter; the default nx = 36 gives 20.
+name: square_drop
+description: square drop relaxing to a circle under surface tension (2D, density ratio 833)
+dimension: 2
+parameters: {L: 1.0e-3}
+domain: {lo: [-1.0e-3, -1.0e-3], hi: [1.0e-3, 1.0e-3], periodic: [true, true]}
+resolution: {nx: 36, h_over_dx: 1.3, kernel: cubic_spline}
+materials: {pair: water/air}
+phases:
+  liquid: {mu: 0.2, p_background: 100.0}
+  gas: {p_background: 100.0}
+bodies:
+  - {name: air, shape: box, lo: [-1.0e-3, -1.0e-3], hi: [1.0e-3, 1.0e-3], phase: gas}
+  - {name: square, shape: box, lo: [-0.5e-3, -0.5e-3], hi: [0.5e-3, 0.5e-3], phase: liquid}
+physics:
+  continuity: {delta: 0.1}
+analysis:
+  drop_check: {phase: liquid, radius: 5.6419e-4}
+time: {t_end: 5.0e-3}
+output: {snapshots: 10, pictures: 3, color_by: phase}

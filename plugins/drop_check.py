@@ -1,0 +1,128 @@
+"""Checks of a drop in a gas: shape, Laplace pressure jump, spurious currents, stability.
+
+Metrics at the end (R: the expected radius, sigma and mu of the drop's phase):
+  radius_error       radius from the second moment of the drop, sqrt(2 <|x - x_c|^2>) in 2D
+                     (sqrt(5/3 <..>) in 3D), against R
+  shape_deviation    std of the outermost particles' distances from x_c, over R
+  pressure_jump      mean p inside |x - x_c| < R/2 minus mean p of the gas beyond R + 3h,
+                     against sigma/R (2D) or 2 sigma/R (3D)
+  spurious_speed     max |u| of the fluid at the end, in units of sigma/mu (reference 0)
+  escaped_particles  drop particles farther than R + 3 dx from x_c (reference 0)
+  centroid_drift     |x_c(t_end) - x_c(0)| / R
+Series: kinetic energy and the largest speed against time.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+from pydantic import Field as F
+
+from sphkit.api import Physics, PluginConfig, hookimpl
+
+
+class DropCheckConfig(PluginConfig):
+    phase: str = F(description="the drop's phase")
+    radius: float = F(gt=0.0, description="expected radius R [m] (a square of side L relaxes to L/sqrt(pi))")
+    radius_tolerance: float = F(0.02, gt=0.0)
+    pressure_tolerance: float = F(0.05, gt=0.0)
+    spurious_tolerance: float = F(1e-3, gt=0.0, description="goal for max |u| mu / sigma")
+
+
+@njit(cache=True)
+def energy_and_speed(m, u, mobile):
+    e = 0.0
+    v2 = 0.0
+    for i in range(m.size):
+        if mobile[i]:
+            s = 0.0
+            for d in range(u.shape[1]):
+                s += u[i, d] * u[i, d]
+            e += 0.5 * m[i] * s
+            v2 = max(v2, s)
+    return e, math.sqrt(v2)
+
+
+class DropCheck(Physics):
+    name = "drop_check"
+    stage = "analysis"
+    section = "analysis"
+    summary = "drop shape, Laplace pressure, spurious currents and stability"
+    Config = DropCheckConfig
+
+    @classmethod
+    def needed(cls, scene, config):
+        if "analysis.drop_check" in scene.sections:
+            return True, "requested in the case (analysis.drop_check)"
+        return False, "not requested"
+
+    def setup(self, sim):
+        if self.config.phase not in sim.phases.names:
+            raise ValueError(f"analysis.drop_check.phase {self.config.phase!r} is not a phase")
+        self.k = sim.phases.names.index(self.config.phase)
+        self.x0 = self._centroid(sim)
+        self.t, self.e, self.v = [], [], []
+        self.after_step(sim)
+
+    def _drop(self, sim):
+        P = sim.particles
+        return (P["phase"] == self.k) & (P["mobile"] == 1)
+
+    def _centroid(self, sim):
+        sel = self._drop(sim)
+        P = sim.particles
+        return np.average(P["x"][sel], axis=0, weights=P["m"][sel])
+
+    def after_step(self, sim):
+        P = sim.particles
+        e, v = energy_and_speed(P["m"], P["u"], P["mobile"])
+        self.t.append(sim.t)
+        self.e.append(e)
+        self.v.append(v)
+
+    def diagnostics(self, sim):
+        c = self.config
+        P = sim.particles
+        props = sim.scene.phases[c.phase]
+        sigma, mu = props.get("sigma") or 0.0, props.get("mu") or 0.0
+        drop = self._drop(sim)
+        xc = self._centroid(sim)
+        d = np.linalg.norm(P["x"] - xc, axis=1)
+        R = c.radius
+        moment = np.mean(d[drop] ** 2)
+        radius = math.sqrt(2.0 * moment) if sim.dim == 2 else math.sqrt(5.0 / 3.0 * moment)
+        outer = drop & (d > radius - 1.5 * sim.dx)
+        shape = float(np.std(d[outer]) / R) if outer.any() else float("nan")
+        inside = drop & (d < 0.5 * R)
+        gas = (P["mobile"] == 1) & (P["phase"] != self.k) & (d > R + 3 * sim.h)
+        jump = float(P["p"][inside].mean() - P["p"][gas].mean()) if inside.any() and gas.any() else float("nan")
+        jump_ref = sigma / R if sim.dim == 2 else 2 * sigma / R
+        speed = float(np.linalg.norm(P["u"][P["mobile"] == 1], axis=1).max())
+        spurious = speed * mu / sigma if sigma > 0 and mu > 0 else float("nan")
+        escaped = int(np.sum(drop & (d > R + 3 * sim.dx)))
+        drift = float(np.linalg.norm(xc - self.x0) / R)
+        out = {
+            "radius_error": {"value": radius, "reference": R, "error": abs(radius - R) / R,
+                             "tolerance": c.radius_tolerance},
+            "shape_deviation": {"value": shape, "reference": 0.0, "error": shape, "tolerance": c.radius_tolerance},
+            "spurious_speed": {"value": spurious, "reference": 0.0, "error": spurious,
+                               "tolerance": c.spurious_tolerance},
+            "escaped_particles": {"value": escaped, "reference": 0, "error": escaped, "tolerance": 0},
+            "centroid_drift": {"value": drift, "reference": 0.0, "error": drift, "tolerance": 0.02},
+            "max_kinetic_energy": {"value": float(np.max(self.e)), "reference": float(self.e[0]),
+                                   "error": float(np.max(self.e[len(self.e) // 2:])),
+                                   "tolerance": float("nan")},
+        }
+        if sigma > 0:
+            out["pressure_jump"] = {"value": jump, "reference": jump_ref,
+                                    "error": abs(jump - jump_ref) / jump_ref, "tolerance": c.pressure_tolerance}
+        return out
+
+    def series(self):
+        return {"t": np.array(self.t), "kinetic_energy": np.array(self.e), "max_speed": np.array(self.v)}
+
+
+@hookimpl
+def sphkit_physics():
+    return [DropCheck]

@@ -1,0 +1,60 @@
+"""Liquid-gas multiphase at density ratios 577-833: surface tension, Laplace pressure, a drop
+at rest, sound speeds from the scene, and nothing of it in a single-phase case."""
+import math
+
+import numpy as np
+import pytest
+
+from conftest import case_from, run_raw, still_water
+from sphkit.plan import format_plan
+
+
+@pytest.fixture(scope="module")
+def square(tmp_path_factory):
+    from conftest import CASES
+    from sphkit.case import load_raw
+    raw = load_raw(CASES / "square_drop.yaml", ["resolution.nx=30", "time.t_end=3.0e-3",
+                                                "output.pictures=0", "output.snapshots=1"])
+    return run_raw(raw, tmp_path_factory.mktemp("square"))
+
+
+def test_square_drop_becomes_a_circle_with_the_laplace_jump(square):
+    m = square.metrics
+    assert m["radius_error"]["error"] < 0.02          # R = L / sqrt(pi)
+    assert m["pressure_jump"]["error"] < 0.10         # sigma / R; measured 5 % at 20 per diameter
+    assert m["escaped_particles"]["value"] == 0
+    assert m["centroid_drift"]["error"] < 0.01
+
+
+def test_drop_at_rest_stays_put(case_raw, tmp_path):
+    raw = case_raw("drop_in_gas_rest.yaml", resolution__nx=24, time__t_end=4.8e-5,
+                   output__pictures=0, output__snapshots=1)
+    res = run_raw(raw, tmp_path / "rest")
+    m = res.metrics
+    assert res.summary["status"] == "completed"
+    assert m["escaped_particles"]["value"] == 0
+    assert m["centroid_drift"]["error"] < 0.01
+    assert abs(m["radius_error"]["value"] / 2.5e-5 - 1) < 0.03
+    surface_energy = 0.0188 * 2 * math.pi * 2.5e-5  # sigma x perimeter, per unit depth
+    assert m["max_kinetic_energy"]["value"] < 0.01 * surface_energy
+
+
+def test_sound_speeds_share_one_stiffness(case_raw):
+    plan = case_from(case_raw("drop_in_gas_rest.yaml"))
+    cont = plan.physics_named("continuity")
+    c = cont.sound_speeds(plan.scene)
+    rho = {k: v["rho0"] for k, v in plan.scene.phases.items()}
+    assert c["liquid"] ** 2 * rho["liquid"] == pytest.approx(c["gas"] ** 2 * rho["gas"])
+    sigma, R = 0.0188, 2.5e-5  # capillary speed sqrt(sigma / (rho_l D)) sets c_l = 10 of it
+    assert c["liquid"] == pytest.approx(10 * math.sqrt(sigma / (rho["liquid"] * 2 * R)), rel=0.05)
+    assert "sound speed: liquid" in format_plan(plan)
+
+
+def test_single_phase_pays_nothing_for_multiphase():
+    plan = case_from(still_water())
+    names = {p.name for p in plan.physics}
+    assert "surface_tension" not in names
+    assert plan.physics_named("momentum").resolved_form(plan.scene) == "seed"
+    assert plan.physics_named("continuity").resolved_form(plan.scene) == "mass"
+    reasons = {d.name: d.reason for d in plan.decisions}
+    assert reasons["surface_tension"] == "no phase has a surface tension"
