@@ -18,6 +18,10 @@ bodies:
   - {name: air, shape: box, lo: [-5.0e-5, -5.0e-5], hi: [5.0e-5, 5.0e-5], phase: gas}
   - {name: drop, shape: circle, center: [0.0, 0.0], radius: 2.5e-5, phase: liquid,
      pressure: 1752.0}  # p_background + sigma/R
+physics:
+  # a repulsion of 0.5 p_background between the phases: without it this low-viscosity drop
+  # (Oh = 0.02) sheds particles into the gas within 2 capillary times (measured)
+  momentum: {interface_repulsion: 0.5}
 analysis:
   drop_check: {phase: liquid, radius: 2.5e-5}
 time: {t_end: 2.4e-4}

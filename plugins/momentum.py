@@ -37,7 +37,7 @@ class MomentumConfig(PluginConfig):
                             "or hu_adams (multiphase volume form); auto: hu_adams with two fluid phases, else seed")
     alpha: float = F(0.0, ge=0.0, le=2.0, description="Monaghan artificial viscosity alpha")
     eta: float = F(0.01, gt=0.0, le=0.1, description="regulariser eta / h^2")
-    interface_repulsion: float = F(0.5, ge=0.0, le=10.0,
+    interface_repulsion: float = F(0.0, ge=0.0, le=10.0,
                                    description="hu_adams form: extra pressure eps * p_background between "
                                                "particles of different phases (keeps the phases from mixing)")
 

@@ -35,10 +35,14 @@ def seed_Y_s(T, liquid, gas):
 def test_table_saturation_is_the_seed_law(backends, liquid, gas):
     mats = resolve(backends, pair=f"{liquid}/{gas}")
     sat, Mv, Mg = mats["liquid"].saturation, mats["liquid"].properties["M"], mats["gas"].properties["M"]
-    T = np.array([290.0, 310.0, 330.0, 350.0, 370.0])
-    p, _ = sat.at(T)
+    nodes = sat.T0 + sat.dT * np.array([400, 600, 800, 1000, 1200])  # 290 ... 370 K
+    p, _ = sat.at(nodes)
     Y = np.array([vapour_mass_fraction(pi, 101325.0, Mv, Mg) for pi in p])
-    assert np.allclose(Y, seed_Y_s(T, liquid, gas), rtol=1e-5, atol=0)  # linear interp. on a 0.1 K grid
+    assert np.allclose(Y, seed_Y_s(nodes, liquid, gas), rtol=1e-12, atol=0)  # round-off at nodes
+    between = nodes + 0.5 * sat.dT  # linear interpolation between nodes of the 0.1 K grid
+    p, _ = sat.at(between)
+    Y = np.array([vapour_mass_fraction(pi, 101325.0, Mv, Mg) for pi in p])
+    assert np.allclose(Y, seed_Y_s(between, liquid, gas), rtol=2e-6, atol=0)
     T_B = fluids()[liquid].properties["T_B"].value
     on_grid = sat.T0 + sat.dT * np.round((T_B - sat.T0) / sat.dT)
     pB, _ = sat.at([on_grid])
