@@ -29,11 +29,6 @@ class ContactAngleCheck(Physics):
     summary = "sessile-drop contact angle from the cap's height and base"
     Config = ContactAngleConfig
 
-    @classmethod
-    def needed(cls, scene, config):
-        if "analysis.contact_angle_check" in scene.sections:
-            return True, "requested in the case (analysis.contact_angle_check)"
-        return False, "not requested"
 
     def measure(self, sim) -> tuple[float, float, float]:
         P = sim.particles

@@ -41,11 +41,6 @@ class DamBreakFront(Physics):
     summary = "surge-front position against Koshizuka & Oka (1996)"
     Config = DamBreakConfig
 
-    @classmethod
-    def needed(cls, scene, config):
-        if "analysis.dam_break_front" in scene.sections:
-            return True, "requested in the case (analysis.dam_break_front)"
-        return False, "not requested"
 
     def setup(self, sim):
         self.g = float(np.linalg.norm(sim.gravity))

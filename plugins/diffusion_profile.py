@@ -43,11 +43,6 @@ class DiffusionProfile(Physics):
     summary = "error against the 1D erf / erfc diffusion solutions"
     Config = DiffusionProfileConfig
 
-    @classmethod
-    def needed(cls, scene, config):
-        if "analysis.diffusion_profile" in scene.sections:
-            return True, "requested in the case (analysis.diffusion_profile)"
-        return False, "not requested"
 
     def _props(self, phases: dict, name: str) -> tuple[float, float]:
         """(diffusivity, effusivity) of a phase for the configured field."""

@@ -16,10 +16,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from pydantic import Field as F
 
 from sphkit.api import Physics, PluginConfig, hookimpl
+from sphkit.operators import kinetic_energy_and_max_speed
 
 
 class DropCheckConfig(PluginConfig):
@@ -30,20 +30,6 @@ class DropCheckConfig(PluginConfig):
     spurious_tolerance: float = F(1e-3, gt=0.0, description="goal for max |u| mu / sigma")
 
 
-@njit(cache=True)
-def energy_and_speed(m, u, mobile):
-    e = 0.0
-    v2 = 0.0
-    for i in range(m.size):
-        if mobile[i]:
-            s = 0.0
-            for d in range(u.shape[1]):
-                s += u[i, d] * u[i, d]
-            e += 0.5 * m[i] * s
-            v2 = max(v2, s)
-    return e, math.sqrt(v2)
-
-
 class DropCheck(Physics):
     name = "drop_check"
     stage = "analysis"
@@ -51,11 +37,6 @@ class DropCheck(Physics):
     summary = "drop shape, Laplace pressure, spurious currents and stability"
     Config = DropCheckConfig
 
-    @classmethod
-    def needed(cls, scene, config):
-        if "analysis.drop_check" in scene.sections:
-            return True, "requested in the case (analysis.drop_check)"
-        return False, "not requested"
 
     def setup(self, sim):
         if self.config.phase not in sim.phases.names:
@@ -76,7 +57,7 @@ class DropCheck(Physics):
 
     def after_step(self, sim):
         P = sim.particles
-        e, v = energy_and_speed(P["m"], P["u"], P["mobile"])
+        e, v = kinetic_energy_and_max_speed(P["m"], P["u"], P["mobile"])
         self.t.append(sim.t)
         self.e.append(e)
         self.v.append(v)

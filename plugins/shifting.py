@@ -96,11 +96,6 @@ class Shifting(Physics):
     summary = "particle shifting with velocity correction (numerical regularisation)"
     Config = ShiftingConfig
 
-    @classmethod
-    def needed(cls, scene, config):
-        if "physics.shifting" in scene.sections:
-            return True, "requested in the case (physics.shifting)"
-        return False, "a numerical option: add a physics.shifting section to use it"
 
     def setup(self, sim):
         n, dim = sim.particles["x"].shape

@@ -11,10 +11,10 @@ Metrics, defined as PySPH's example defines them:
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 from pydantic import Field as F
 
 from sphkit.api import Physics, PluginConfig, hookimpl
+from sphkit.operators import kinetic_energy_and_max_speed
 
 
 class TaylorGreenConfig(PluginConfig):
@@ -25,18 +25,6 @@ class TaylorGreenConfig(PluginConfig):
     decay_tolerance: float = F(0.05, gt=0.0, description="goal for ke_decay_rate and max_speed_decay")
 
 
-@njit(cache=True)
-def kinetic_energy(m, u, mobile):
-    e = 0.0
-    for i in range(m.size):
-        if mobile[i]:
-            s = 0.0
-            for d in range(u.shape[1]):
-                s += u[i, d] * u[i, d]
-            e += 0.5 * m[i] * s
-    return e
-
-
 class TaylorGreen(Physics):
     name = "taylor_green"
     stage = "analysis"
@@ -44,11 +32,6 @@ class TaylorGreen(Physics):
     summary = "error against the analytic Taylor-Green decay"
     Config = TaylorGreenConfig
 
-    @classmethod
-    def needed(cls, scene, config):
-        if "analysis.taylor_green" in scene.sections:
-            return True, "requested in the case (analysis.taylor_green)"
-        return False, "not requested"
 
     def setup(self, sim):
         cfg = self.config
@@ -70,7 +53,7 @@ class TaylorGreen(Physics):
             self.energy = np.resize(self.energy, self.capacity)
         P = sim.particles
         self.times[self.count] = sim.t
-        self.energy[self.count] = kinetic_energy(P["m"], P["u"], P["mobile"])
+        self.energy[self.count] = kinetic_energy_and_max_speed(P["m"], P["u"], P["mobile"])[0]
         self.count += 1
 
     def after_step(self, sim):

@@ -11,7 +11,6 @@ pressure stops penetration, its mirrored velocity enforces no-slip in the viscou
 """
 from __future__ import annotations
 
-import numpy as np
 from numba import njit, prange
 from pydantic import Field as F
 

@@ -42,7 +42,7 @@ def test_table_saturation_is_the_seed_law(backends, liquid, gas):
     between = nodes + 0.5 * sat.dT  # linear interpolation between nodes of the 0.1 K grid
     p, _ = sat.at(between)
     Y = np.array([vapour_mass_fraction(pi, 101325.0, Mv, Mg) for pi in p])
-    assert np.allclose(Y, seed_Y_s(between, liquid, gas), rtol=2e-6, atol=0)
+    assert np.allclose(Y, seed_Y_s(between, liquid, gas), rtol=1e-5, atol=0)  # ~ dT^2 (ln p)"/8
     T_B = fluids()[liquid].properties["T_B"].value
     on_grid = sat.T0 + sat.dT * np.round((T_B - sat.T0) / sat.dT)
     pB, _ = sat.at([on_grid])

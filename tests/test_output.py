@@ -7,7 +7,7 @@ import h5py
 import pytest
 import yaml
 
-from conftest import CASES, run_raw, still_water
+from conftest import CASES, still_water
 from sphkit.cli import main
 
 

@@ -4,7 +4,7 @@ import textwrap
 import numpy as np
 import yaml
 
-from conftest import run_raw, still_water
+from conftest import run_raw
 from sphkit.cli import main
 
 PLUGIN = textwrap.dedent('''

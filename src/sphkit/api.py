@@ -112,8 +112,14 @@ class Physics:
 
     @classmethod
     def needed(cls, scene: Scene, config: PluginConfig) -> tuple[bool, str]:
-        """Whether the scene needs this physics, and why (shown by `sphkit check`)."""
-        return False, "not requested"
+        """Whether the scene needs this physics, and why (shown by `sphkit check`).
+
+        The default: active when the case has its section (analyses, numerical options).
+        """
+        key = f"{cls.section}.{cls.name}"
+        if key in scene.sections:
+            return True, f"requested in the case ({key})"
+        return False, f"not requested (no {key} section)"
 
     def fields(self, scene: Scene) -> list[Field]:
         """Per-particle arrays this physics reads or writes beyond the core ones."""

@@ -60,3 +60,18 @@ def diffusion_rate(offsets, idx, r, f, m, rho, phase, phi, k_phase, times_rho, c
             r2 = r[kk] * r[kk]
             acc += m[b] * kab * fk * r2 / (rho[a] * rho[b] * (r2 + eta2)) * (phi[a] - phi[b])
         rate[a] += acc / capacity_phase[phase[a]]
+
+
+@njit(cache=True)
+def kinetic_energy_and_max_speed(m, u, mobile):
+    """sum 1/2 m |u|^2 and max |u| over the mobile particles (for probes and progress)."""
+    e = 0.0
+    v2 = 0.0
+    for i in range(m.size):
+        if mobile[i]:
+            s = 0.0
+            for d in range(u.shape[1]):
+                s += u[i, d] * u[i, d]
+            e += 0.5 * m[i] * s
+            v2 = max(v2, s)
+    return e, v2 ** 0.5

@@ -1,0 +1,140 @@
+"""Multiphase validation runs (square drop, drop at rest at two density ratios with both
+formulations, sessile drops) and docs/multiphase.md with their numbers and pictures.
+
+    python3 benchmarks/multiphase.py            # runs everything (about 15 minutes on 2 cores)
+    python3 benchmarks/multiphase.py --reuse    # only rebuild the page from finished runs
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+DOCS = ROOT / "docs"
+WORK = ROOT / "benchmarks" / "work" / "multiphase"
+WATER = ["--set", "materials.pair=water/air", "--set", "bodies.1.pressure=3912.0"]
+SEED = ["--set", "physics.momentum.pressure_form=seed", "--set", "physics.continuity.form=mass"]
+RUNS = {
+    "rest_io": ("drop_in_gas_rest.yaml", []),
+    "rest_wa": ("drop_in_gas_rest.yaml", WATER),
+    "rest_io_seed": ("drop_in_gas_rest.yaml", SEED),
+    "rest_wa_seed": ("drop_in_gas_rest.yaml", WATER + SEED),
+    "square40": ("square_drop.yaml", ["--set", "resolution.nx=71", "--set", "time.t_end=4e-3"]),
+    **{f"sessile{t}": ("sessile_drop.yaml", ["--set", f"physics.surface_tension.contact_angle={t}"])
+       for t in (60, 90, 120)},
+}
+LABELS = {"rest_io": "iso-octane/air (577), Hu-Adams", "rest_wa": "water/air (833), Hu-Adams",
+          "rest_io_seed": "iso-octane/air (577), seed form", "rest_wa_seed": "water/air (833), seed form"}
+
+
+def run(name: str, case: str, extra: list[str]) -> None:
+    out = WORK / name
+    cmd = [sys.executable, "-m", "sphkit.cli", "run", str(ROOT / "cases" / case), "--out", str(out),
+           "--overwrite", "--quiet", *extra]
+    print(" ".join(cmd[2:]), flush=True)
+    subprocess.run(cmd, check=False)
+
+
+def summary(name: str) -> dict | None:
+    f = WORK / name / "summary.json"
+    return json.loads(f.read_text()) if f.exists() else None
+
+
+def main() -> None:
+    p = argparse.ArgumentParser()
+    p.add_argument("--reuse", action="store_true", help="do not run; use the finished runs in the work folder")
+    args = p.parse_args()
+    WORK.mkdir(parents=True, exist_ok=True)
+    if not args.reuse:
+        for name, (case, extra) in RUNS.items():
+            run(name, case, extra)
+    lines = ["# Multiphase: density ratio 577-833, surface tension, wetting", "",
+             "Produced by `python3 benchmarks/multiphase.py`; every run is `sphkit run` of a case in "
+             "`cases/` with the overrides listed. Errors are those of `summary.json` (drop_check, "
+             "contact_angle_check).", ""]
+    lines += ["## Drop at rest for 10 capillary times (D = 50 µm, 40 particles across the box, 20 across the drop)", "",
+              "| pair, formulation | status | steps | escaped particles | centroid drift / R | radius error | Laplace jump error | max speed × μ/σ | max KE [J/m] |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    fig, ax = plt.subplots(figsize=(6.4, 4.0), dpi=110)
+    for name in ("rest_io", "rest_wa", "rest_io_seed", "rest_wa_seed"):
+        s = summary(name)
+        if s is None:
+            lines.append(f"| {LABELS[name]} | not run | | | | | | | |")
+            continue
+        m = s["metrics"]
+        if m:
+            lines.append(f"| {LABELS[name]} | {s['status']} | {s['steps']} | {m['escaped_particles']['value']} | "
+                         f"{m['centroid_drift']['error']:.2e} | {m['radius_error']['error']:.3f} | "
+                         f"{m['pressure_jump']['error']:.3f} | {m['spurious_speed']['value']:.2e} | "
+                         f"{m['max_kinetic_energy']['value']:.2e} |")
+        else:
+            lines.append(f"| {LABELS[name]} | {s['status']}: {s['message'][:90]} | {s['steps']} | | | | | | |")
+        with h5py.File(WORK / name / "result.h5") as f:
+            if "series/drop_check" in f:
+                g = f["series/drop_check"]
+                ax.semilogy(g["t"][()] * 1e6, g["kinetic_energy"][()] + 1e-16, label=LABELS[name])
+        for pic in ("t0000.png", "final.png"):
+            src = WORK / name / "pictures" / pic
+            if src.exists():
+                shutil.copy(src, DOCS / f"multiphase_{name}_{pic}")
+    ax.set_xlabel("t [µs]")
+    ax.set_ylabel("kinetic energy [J/m]")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(DOCS / "multiphase_drop_at_rest_ke.png")
+    plt.close(fig)
+    lines += ["", "The Hu-Adams runs use `physics.momentum.interface_repulsion: 0.5` (in the case file): "
+              "without it the drop sheds particles into the gas within two capillary times (measured "
+              "at 24 particles across the box: 23-40 particles escaped). The repulsion opens a gap of "
+              "about one particle spacing between the phases (see the pictures). The seed's plain form "
+              "(mass continuity, (p_a + p_b)/(rho_a rho_b)) fails within a few steps at both ratios.",
+              "", "![kinetic energy of the drop at rest](multiphase_drop_at_rest_ke.png)", ""]
+    for name in ("rest_io", "rest_wa", "rest_io_seed", "rest_wa_seed"):
+        if (DOCS / f"multiphase_{name}_final.png").exists():
+            lines.append(f"{LABELS[name]}: start ![start](multiphase_{name}_t0000.png) end ![end](multiphase_{name}_final.png)")
+            lines.append("")
+    s = summary("square40")
+    lines += ["## Square drop relaxing to a circle (40 particles across the final diameter, t = 4 ms ≈ 2.5 capillary times)", ""]
+    if s and s["metrics"]:
+        m = s["metrics"]
+        lines += ["| metric | value | reference | error | goal |", "|---|---|---|---|---|"]
+        for k in ("radius_error", "shape_deviation", "pressure_jump", "spurious_speed", "escaped_particles"):
+            v = m[k]
+            lines.append(f"| {k} | {v['value']:.4g} | {v['reference']:.4g} | {v['error']:.4g} | {v['tolerance']:.3g} |")
+        for pic in ("t0000.png", "final.png", "series_drop_check.png"):
+            src = WORK / "square40" / "pictures" / pic
+            if src.exists():
+                shutil.copy(src, DOCS / f"multiphase_square_{pic}")
+        lines += ["", "start ![start](multiphase_square_t0000.png) end ![end](multiphase_square_final.png)", ""]
+    else:
+        lines.append(f"not available ({s['status'] if s else 'not run'})")
+    lines += ["", "## Sessile drop (free-slip wall, imposed static contact angle)", "",
+              "| imposed angle | measured angle | error [deg] | goal [deg] |", "|---|---|---|---|"]
+    for t in (60, 90, 120):
+        s = summary(f"sessile{t}")
+        if s and s["metrics"]:
+            v = s["metrics"]["contact_angle_deg"]
+            lines.append(f"| {t} | {v['value']:.1f} | {v['error']:.1f} | {v['tolerance']:.0f} |")
+            src = WORK / f"sessile{t}" / "pictures" / "final.png"
+            if src.exists():
+                shutil.copy(src, DOCS / f"multiphase_sessile{t}_final.png")
+        else:
+            lines.append(f"| {t} | {s['status'] if s else 'not run'} | | |")
+    lines += ["", " ".join(f"![{t}](multiphase_sessile{t}_final.png)" for t in (60, 90, 120)), ""]
+    (DOCS / "multiphase.md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
