@@ -145,8 +145,8 @@ def dam_break(ctx: Context) -> dict:
         ctx.pysph("dam_break_2d", _fresh(ctx.work / "pysph_db_warm"), "--tf", "0.002", "--openmp")
         out = _fresh(ctx.work / "pysph_db")
         r = ctx.pysph("dam_break_2d", out, "--openmp")
-        status = "completed" if r["completed"] else f"stopped early: {r['error']}"
         files = r["files"]
+        status = "completed" if r["completed"] else f"stopped early at t = {files[-1]['t']:.3f} s"
         dx = 0.03
         T = np.array([f["t"] for f in files]) * np.sqrt(2 * 9.81 / 1.0)
         Z = np.array([f["arrays"]["fluid"]["x"].max() + dx / 2 for f in files])
