@@ -24,6 +24,11 @@ def run_raw(raw: dict, out: Path, base_dir: Path | None = None):
     return run_plan(case_from(raw, base_dir), out, quiet=True)
 
 
+def run_case_file(name: str, out: Path, *sets: str):
+    """Run cases/<name> with --set style overrides, without pictures."""
+    return run_raw(load_raw(CASES / name, ["output.pictures=0", *sets]), out)
+
+
 @pytest.fixture
 def case_raw():
     """Load a case file from cases/ as a raw mapping, with optional dotted overrides."""

@@ -12,8 +12,11 @@ from sphkit.cli import main
 
 
 def test_shipped_cases_validate(case_raw):
-    for path in sorted(CASES.glob("*.yaml")):
-        validate_case(case_raw(path.name))
+    paths = sorted(CASES.glob("*.yaml"))
+    assert len(paths) >= 9
+    for path in paths:
+        case, _, _ = validate_case(case_raw(path.name))
+        assert case.name == path.stem  # outputs default to runs/<name>: keep them distinct
 
 
 def test_out_of_range_value_names_field_and_range():

@@ -2,16 +2,13 @@
 import numpy as np
 import pytest
 
-from conftest import run_raw, still_water
+from conftest import run_case_file, run_raw, still_water
 
 
 @pytest.fixture(scope="module")
 def dam(tmp_path_factory):
-    from conftest import CASES
-    from sphkit.case import load_raw
-    raw = load_raw(CASES / "dam_break.yaml", ["resolution.dx=0.0073", "time.t_end=0.27",
-                                              "output.pictures=0", "output.snapshots=2"])
-    return run_raw(raw, tmp_path_factory.mktemp("dam"))
+    return run_case_file("dam_break.yaml", tmp_path_factory.mktemp("dam"), "resolution.dx=0.0073",
+                         "time.t_end=0.27", "output.snapshots=2")
 
 
 def test_front_matches_koshizuka_oka(dam):

@@ -4,17 +4,14 @@ import math
 
 import pytest
 
-from conftest import case_from, run_raw, still_water
+from conftest import case_from, run_case_file, run_raw, still_water
 from sphkit.plan import format_plan
 
 
 @pytest.fixture(scope="module")
 def square(tmp_path_factory):
-    from conftest import CASES
-    from sphkit.case import load_raw
-    raw = load_raw(CASES / "square_drop.yaml", ["resolution.nx=30", "time.t_end=3.0e-3",
-                                                "output.pictures=0", "output.snapshots=1"])
-    return run_raw(raw, tmp_path_factory.mktemp("square"))
+    return run_case_file("square_drop.yaml", tmp_path_factory.mktemp("square"), "resolution.nx=30",
+                         "time.t_end=3.0e-3", "output.snapshots=1")
 
 
 def test_square_drop_becomes_a_circle_with_the_laplace_jump(square):

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from conftest import run_raw
+from conftest import run_case_file, run_raw
 
 
 def tg(case_raw, nx, t_end, **extra):
@@ -12,15 +12,9 @@ def tg(case_raw, nx, t_end, **extra):
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
-    from conftest import CASES
-    from sphkit.case import load_raw
-    out = {}
-    for nx in (16, 32):
-        raw = load_raw(CASES / "taylor_green.yaml",
-                       [f"resolution.nx={nx}", "time.t_end=0.3", "output.pictures=0",
-                        "output.snapshots=1"])
-        out[nx] = run_raw(raw, tmp_path_factory.mktemp(f"tg{nx}"))
-    return out
+    return {nx: run_case_file("taylor_green.yaml", tmp_path_factory.mktemp(f"tg{nx}"),
+                              f"resolution.nx={nx}", "time.t_end=0.3", "output.snapshots=1")
+            for nx in (16, 32)}
 
 
 def test_error_against_analytic_decay(runs):
