@@ -50,6 +50,7 @@ def continuity_rates(offsets, idx, rij, r, f, u, m, rho, phase, mobile, c, rho0,
         acc = 0.0
         diff = 0.0
         ka = phase[a]
+        hydro = rho0[ka] / (c[ka] * c[ka])
         for k in range(offsets[a], offsets[a + 1]):
             if f[k] == 0.0:
                 continue
@@ -65,9 +66,9 @@ def continuity_rates(offsets, idx, rij, r, f, u, m, rho, phase, mobile, c, rho0,
                 gr = 0.0
                 for d in range(dim):
                     gr += g[d] * rij[k, d]
-                drho_ab = rho[a] - rho[b] - rho0[ka] * gr / (c[ka] * c[ka])
+                drho_ab = rho[a] - rho[b] - hydro * gr
                 r2 = r[k] * r[k]
-                diff += 2.0 * drho_ab * f[k] * r2 / (r2 + eta2) * m[b] / rho[b]
+                diff += 2.0 * drho_ab * f[k] * r2 / ((r2 + eta2) * rho[b]) * m[b]
         drho[a] += acc + delta * h * c[ka] * diff
 
 

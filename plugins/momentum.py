@@ -67,9 +67,11 @@ def momentum_rates(offsets, idx, rij, r, f, u, u_visc, m, rho, p, phase, mobile,
             else:
                 pab = (p[a] + p[b]) / rr
             r2 = r[k] * r[k]
-            va = m[a] / rho[a]  # assigned unconditionally: numba's parfor needs it so
-            vb = m[b] / rho[b]
+            va = 0.0  # assigned on every path: numba's parfor miscompiles it otherwise
+            vb = 0.0
             if form == 3:  # Hu & Adams: inter-particle pressure and viscosity, volume weights
+                va = m[a] / rho[a]
+                vb = m[b] / rho[b]
                 if mobile[b]:
                     pab = (rho[b] * p[a] + rho[a] * p[b]) / (rho[a] + rho[b])
                     if kb != ka:
