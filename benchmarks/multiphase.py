@@ -120,12 +120,15 @@ def main() -> None:
     else:
         lines.append(f"not available ({s['status'] if s else 'not run'})")
     lines += ["", "## Sessile drop (free-slip wall, imposed static contact angle)", "",
+              "Angle from the cap's area and height (robust); in brackets the base-width estimate "
+              "tan(theta/2) = 2H/w, which particles creeping along the wall pull down.", "",
               "| imposed angle | measured angle | error [deg] | goal [deg] |", "|---|---|---|---|"]
     for t in (60, 90, 120):
         s = summary(f"sessile{t}")
         if s and s["metrics"]:
             v = s["metrics"]["contact_angle_deg"]
-            lines.append(f"| {t} | {v['value']:.1f} | {v['error']:.1f} | {v['tolerance']:.0f} |")
+            w = s["metrics"].get("contact_angle_from_base_deg", {"value": float("nan")})
+            lines.append(f"| {t} | {v['value']:.1f} ({w['value']:.1f}) | {v['error']:.1f} | {v['tolerance']:.0f} |")
             src = WORK / f"sessile{t}" / "pictures" / "final.png"
             if src.exists():
                 shutil.copy(src, DOCS / f"multiphase_sessile{t}_final.png")

@@ -56,3 +56,28 @@ def test_single_phase_pays_nothing_for_multiphase():
     assert plan.physics_named("continuity").resolved_form(plan.scene) == "mass"
     reasons = {d.name: d.reason for d in plan.decisions}
     assert reasons["surface_tension"] == "no phase has a surface tension"
+
+
+@pytest.mark.parametrize("theta", [60.0, 90.0, 120.0])
+def test_contact_angle_measure_on_a_lattice_cap(theta):
+    """The sessile-drop probe recovers the angle of a circular cap cut from a particle lattice."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from sphkit_plugins.contact_angle_check import ContactAngleCheck, ContactAngleConfig
+
+    dx, R = 1e-5, 5e-4
+    t = math.radians(theta)
+    yc = -R * math.cos(t)  # circle centre height for a cap of angle theta on y = 0
+    g = (np.arange(-60, 60) + 0.5) * dx
+    X, Y = np.meshgrid(g, g + 60 * dx, indexing="ij")
+    pts = np.stack([X.ravel(), Y.ravel()], 1)
+    pts = pts[(pts[:, 1] > 0) & (np.hypot(pts[:, 0], pts[:, 1] - yc) < R)]
+    n = len(pts)
+    P = {"x": pts, "phase": np.zeros(n, int), "mobile": np.ones(n, np.int8),
+         "m": np.full(n, 1000 * dx * dx), "rho": np.full(n, 1000.0)}
+    sim = SimpleNamespace(particles=P, dx=dx, phases=SimpleNamespace(names=["liquid"]))
+    probe = ContactAngleCheck(ContactAngleConfig(phase="liquid"))
+    measured, _, _ = probe.measure(sim)
+    assert measured == pytest.approx(theta, abs=1.5)
