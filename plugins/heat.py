@@ -91,6 +91,8 @@ class Heat(Physics):
     def setup(self, sim):
         P = sim.particles
         T0 = sim.scene.values("T")
+        if T0 is None:  # enabled by hand in a scene that sets no temperature
+            T0 = np.full(P.n, np.nan)
         fixed = P["mobile"] == 0
         given = ~np.isnan(T0)  # particles are still in creation order at setup
         P["T_couples"][:] = np.where(fixed & ~given, 0, 1)
