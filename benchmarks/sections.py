@@ -37,6 +37,18 @@ def _machine() -> str:
     return f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}"
 
 
+def _finish_error_plot(fig, ax, ylabel: str, title: str, path: Path) -> None:
+    """Axes, grid and legend of an error-against-wall-time plot, then save it."""
+    ax.set_xlabel("wall time without compilation [s]")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
 # --- Taylor-Green ---------------------------------------------------------------------------
 
 def taylor_green(ctx: Context) -> dict:
@@ -78,14 +90,8 @@ def taylor_green(ctx: Context) -> dict:
         for r in sel:
             ax.annotate(str(r["nx"]), (r["run_s"], r["l1"]), fontsize=7, xytext=(3, 3),
                         textcoords="offset points")
-    ax.set_xlabel("wall time without compilation [s]")
-    ax.set_ylabel("L1 error of |u| at t = 0.5")
-    ax.set_title("Taylor-Green, Re = 100 (labels: nx)")
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(ctx.docs / "benchmarks_taylor_green.png")
-    plt.close(fig)
+    _finish_error_plot(fig, ax, "L1 error of |u| at t = 0.5", "Taylor-Green, Re = 100 (labels: nx)",
+                       ctx.docs / "benchmarks_taylor_green.png")
     lines = ["## Taylor–Green vortex, Re = 100, t = 0.5", "",
              "Error as PySPH's example defines it: L1 = mean|‖u‖ − ‖u_exact‖| / mean ‖u_exact‖, "
              "and the max-speed decay error |max‖u‖ − U e^{bt}| / (U e^{bt}). Wall time excludes "
@@ -224,14 +230,8 @@ def diffusion(ctx: Context) -> dict:
             order = "" if i == 0 else f"{np.log(sel[i - 1]['error'] / r['error']) / np.log(sel[i - 1]['dx'] / r['dx']):.2f}"
             lines.append(f"| {case} | {r['resolution']} | {r['particles']} | {r['steps']} | {r['run_s']:.2f} | "
                          f"{r['error']:.2e} | {r['max_error']:.2e} | {order} |")
-    ax.set_xlabel("wall time without compilation [s]")
-    ax.set_ylabel("L2 error / jump")
-    ax.set_title("Diffusion cases at three resolutions")
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(ctx.docs / "benchmarks_diffusion.png")
-    plt.close(fig)
+    _finish_error_plot(fig, ax, "L2 error / jump", "Diffusion cases at three resolutions",
+                       ctx.docs / "benchmarks_diffusion.png")
     lines += ["", "![error against wall time](benchmarks_diffusion.png)", ""]
     return {"rows": rows, "markdown": "\n".join(lines)}
 

@@ -37,7 +37,7 @@ class SurfaceTensionConfig(PluginConfig):
 
 @njit(parallel=True, cache=True)
 def interface_normals(offsets, idx, rij, f, m, rho, colour, phase, mobile, heavy, thr,
-                      cos_t, sin_t, wetting, nrm, unit, valid, grad_w):
+                      cos_t, sin_t, wetting, nrm, unit, valid, grad_w, wall):
     n = m.shape[0]
     dim = nrm.shape[1]
     for a in prange(n):
@@ -49,7 +49,8 @@ def interface_normals(offsets, idx, rij, f, m, rho, colour, phase, mobile, heavy
         if not mobile[a]:
             continue
         ca = colour[phase[a]]
-        wall = np.zeros(3)
+        for d in range(dim):
+            wall[a, d] = 0.0
         has_wall = False
         for k in range(offsets[a], offsets[a + 1]):
             fk = f[k]
@@ -60,7 +61,7 @@ def interface_normals(offsets, idx, rij, f, m, rho, colour, phase, mobile, heavy
             if not mobile[b]:
                 has_wall = True
                 for d in range(dim):
-                    wall[d] += vb * fk * rij[k, d]  # points toward the wall
+                    wall[a, d] += vb * fk * rij[k, d]  # points toward the wall
                 continue
             dc = colour[phase[b]] - ca
             if dc == 0.0:
@@ -81,27 +82,26 @@ def interface_normals(offsets, idx, rij, f, m, rho, colour, phase, mobile, heavy
         if wetting and has_wall:
             sw = 0.0
             for d in range(dim):
-                sw += wall[d] * wall[d]
+                sw += wall[a, d] * wall[a, d]
             if sw > 0.0:
                 sw = math.sqrt(sw)
                 dot = 0.0
                 for d in range(dim):
-                    wall[d] = -wall[d] / sw  # wall normal into the fluid
-                    dot += unit[a, d] * wall[d]
+                    wall[a, d] = -wall[a, d] / sw  # wall normal into the fluid
+                    dot += unit[a, d] * wall[a, d]
                 st = 0.0
-                tang = np.zeros(3)
                 for d in range(dim):
-                    tang[d] = unit[a, d] - dot * wall[d]
-                    st += tang[d] * tang[d]
+                    t = unit[a, d] - dot * wall[a, d]  # tangent toward the liquid
+                    st += t * t
                 if st > 1e-24:
                     st = math.sqrt(st)
                     for d in range(dim):
-                        unit[a, d] = tang[d] / st * sin_t - wall[d] * cos_t
+                        unit[a, d] = (unit[a, d] - dot * wall[a, d]) / st * sin_t - wall[a, d] * cos_t
 
 
 @njit(parallel=True, cache=True)
 def curvature_force(offsets, idx, rij, r, f, m, rho, mobile, valid, unit, grad_w, sigma,
-                    dim, kappa, du):
+                    dim, kappa, du, g_all, m_all, inv_all):
     """kappa = -div(n^) by a first-order-corrected divergence over the interface particles:
     div = trace(G M^-1), G = sum V_b (n^_b - n^_a) (x) grad W, M = sum V_b (x_b - x_a) (x) grad W.
     It is exact for a linear field whatever the neighbourhood, which matters here: the
@@ -112,8 +112,10 @@ def curvature_force(offsets, idx, rij, r, f, m, rho, mobile, valid, unit, grad_w
         kappa[a] = 0.0
         if not (mobile[a] and valid[a]):
             continue
-        g = np.zeros((3, 3))
-        mm = np.zeros((3, 3))
+        g = g_all[a]  # per-particle scratch: no allocation inside the loop
+        mm = m_all[a]
+        g[:, :] = 0.0
+        mm[:, :] = 0.0
         for k in range(offsets[a], offsets[a + 1]):
             fk = f[k]
             if fk == 0.0:
@@ -146,7 +148,7 @@ def curvature_force(offsets, idx, rij, r, f, m, rho, mobile, valid, unit, grad_w
             det = mm[0, 0] * c00 + mm[0, 1] * c01 + mm[0, 2] * c02
             if abs(det) < 1e-300:
                 continue
-            inv = np.zeros((3, 3))
+            inv = inv_all[a]
             inv[0, 0] = c00 / det
             inv[1, 0] = c01 / det
             inv[2, 0] = c02 / det
@@ -205,6 +207,10 @@ class SurfaceTension(Physics):
         self.grad_w = np.zeros((n, dim))
         self.valid = np.zeros(n, dtype=np.int8)
         self.kappa = np.zeros(n)
+        self.wall = np.zeros((n, dim))
+        self.g_all = np.zeros((n, 3, 3))
+        self.m_all = np.zeros((n, 3, 3))
+        self.inv_all = np.zeros((n, 3, 3))
 
     def rates(self, sim):
         P, nb = sim.particles, sim.nbrs
@@ -214,10 +220,10 @@ class SurfaceTension(Physics):
                           P["phase"], P["mobile"], self.config.weighting == "heavy",
                           self.config.normal_threshold / sim.h, self.cos_t, self.sin_t,
                           self.config.contact_angle is not None, self.nrm, self.unit,
-                          self.valid, self.grad_w)
+                          self.valid, self.grad_w, self.wall)
         curvature_force(nb.offsets, nb.idx, nb.rij, nb.r, nb.f, P["m"], P["rho"], P["mobile"],
                         self.valid, self.unit, self.grad_w, self.sigma, sim.dim, self.kappa,
-                        P.rate("u"))
+                        P.rate("u"), self.g_all, self.m_all, self.inv_all)
 
     def dt_limit(self, sim):
         return self.dt

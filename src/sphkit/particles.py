@@ -59,6 +59,7 @@ class Particles:
         self.fields: dict[str, Field] = {}
         self.arrays: dict[str, np.ndarray] = {}
         self.rates: dict[str, np.ndarray] = {}
+        self._scratch: dict[tuple, np.ndarray] = {}
         for f in list(CORE_FIELDS) + list(fields):
             self.add_field(f)
 
@@ -96,13 +97,13 @@ class Particles:
 
     def reorder(self, perm: np.ndarray) -> None:
         """Apply a permutation to every array in place (locality after a cell sort)."""
-        scratch = {}
         for store in (self.arrays, self.rates):
             for a in store.values():
-                key = (a.dtype.str, a.shape[1:])
-                if key not in scratch:
-                    scratch[key] = np.empty_like(a)
-                _permute_rows(a, perm, scratch[key])
+                key = (a.dtype.str, a.shape)
+                buf = self._scratch.get(key)
+                if buf is None:  # one buffer per shape and dtype, kept for later reorders
+                    buf = self._scratch[key] = np.empty_like(a)
+                _permute_rows(a, perm, buf)
 
     def resize(self, keep: np.ndarray, new: dict[str, np.ndarray] | None = None) -> None:
         """Keep the particles where `keep` is True and append `new` rows (split/merge)."""

@@ -48,6 +48,26 @@ def prepare_out_dir(out: Path, overwrite: bool) -> None:
     out.mkdir(parents=True, exist_ok=True)
 
 
+class Schedule:
+    """`count` equally spaced output times up to t_end; steps are cut to land on them."""
+
+    def __init__(self, t_end: float, count: int):
+        self.times = [t_end * (k + 1) / count for k in range(count)]
+        self.tol = 1e-9 * t_end
+        self.done = 0
+
+    @property
+    def next(self) -> float:
+        return self.times[self.done] if self.done < len(self.times) else float("inf")
+
+    def reached(self, t: float) -> bool:
+        """True once per output time, when t has arrived at it."""
+        if self.done < len(self.times) and t >= self.times[self.done] - self.tol:
+            self.done += 1
+            return True
+        return False
+
+
 class Progress:
     """A line every few seconds: step, simulated time, dt, throughput and ETA."""
 
@@ -80,8 +100,8 @@ def run_plan(plan: Plan, out: Path, overwrite: bool = False, quiet: bool = False
     result = ResultFile(out / "result.h5", case_json(case), case.output.fields)
     pics = out / "pictures"
     tc, oc = case.time, case.output
-    snap_times = [tc.t_end * (k + 1) / oc.snapshots for k in range(oc.snapshots)]
-    pic_times = [tc.t_end * (k + 1) / oc.pictures for k in range(oc.pictures)] if oc.pictures else []
+    snaps = Schedule(tc.t_end, oc.snapshots)
+    pics_due = Schedule(tc.t_end, oc.pictures)
 
     def picture(tag: str) -> None:
         pics.mkdir(exist_ok=True)
@@ -102,7 +122,7 @@ def run_plan(plan: Plan, out: Path, overwrite: bool = False, quiet: bool = False
             if tc.max_steps and sim.step >= tc.max_steps:
                 status, message = "stopped", f"reached time.max_steps = {tc.max_steps}"
                 break
-            t_stop = min([t for t in snap_times + pic_times if t > sim.t * (1 + 1e-12)] + [tc.t_end])
+            t_stop = min(snaps.next, pics_due.next, tc.t_end)
             ts = time.perf_counter()
             finite = sim.advance(t_stop)
             step_times.append(time.perf_counter() - ts)
@@ -114,11 +134,11 @@ def run_plan(plan: Plan, out: Path, overwrite: bool = False, quiet: bool = False
             elif sim.dt_stable < tc.min_dt_ratio * dt_first:
                 raise Unstable(f"time step collapsed to {sim.dt_stable:.3e} s (first step {dt_first:.3e} s) "
                                f"at step {sim.step}, t = {sim.t:.6g} s; limits: {sim.dt_limits}")
-            if any(abs(sim.t - t) <= 1e-9 * tc.t_end for t in snap_times):
+            if snaps.reached(sim.t):
                 result.write(sim.particles, sim.t, sim.step)
                 write_xdmf(out / "result.xdmf", "result.h5", result.snapshots, sim.dim)
-            if any(abs(sim.t - t) <= 1e-9 * tc.t_end for t in pic_times):
-                picture(f"t{len(list(pics.glob('t*.png'))):04d}")
+            if pics_due.reached(sim.t):
+                picture(f"t{pics_due.done:04d}")
             progress.update(sim)
     except Unstable as exc:
         status, message = "unstable", str(exc) + "; the snapshots written before it are kept in result.h5"
