@@ -3,6 +3,7 @@ formulations, sessile drops) and docs/multiphase.md with their numbers and pictu
 
     python3 benchmarks/multiphase.py            # runs everything (about 15 minutes on 2 cores)
     python3 benchmarks/multiphase.py --reuse    # only rebuild the page from finished runs
+    python3 benchmarks/multiphase.py --only sessile60 sessile90   # rerun some, reuse the rest
 """
 from __future__ import annotations
 
@@ -32,6 +33,8 @@ RUNS = {
     "square40": ("square_drop.yaml", ["--set", "resolution.nx=71", "--set", "time.t_end=4e-3"]),
     **{f"sessile{t}": ("sessile_drop.yaml", ["--set", f"physics.surface_tension.contact_angle={t}"])
        for t in (60, 90, 120)},
+    "sessile120_extrapolated": ("sessile_drop.yaml", ["--set", "physics.surface_tension.contact_angle=120",
+                                                      "--set", "physics.momentum.wall_pressure=extrapolated"]),
 }
 LABELS = {"rest_io": "iso-octane/air (577), Hu-Adams", "rest_wa": "water/air (833), Hu-Adams",
           "rest_io_seed": "iso-octane/air (577), seed form", "rest_wa_seed": "water/air (833), seed form"}
@@ -53,11 +56,13 @@ def summary(name: str) -> dict | None:
 def main() -> None:
     p = argparse.ArgumentParser()
     p.add_argument("--reuse", action="store_true", help="do not run; use the finished runs in the work folder")
+    p.add_argument("--only", nargs="+", choices=sorted(RUNS), help="run only these, reuse the others")
     args = p.parse_args()
     WORK.mkdir(parents=True, exist_ok=True)
     if not args.reuse:
         for name, (case, extra) in RUNS.items():
-            run(name, case, extra)
+            if args.only is None or name in args.only:
+                run(name, case, extra)
     lines = ["# Multiphase: density ratio 577-833, surface tension, wetting", "",
              "Produced by `python3 benchmarks/multiphase.py`; every run is `sphkit run` of a case in "
              "`cases/` with the overrides listed. Errors are those of `summary.json` (drop_check, "
@@ -119,16 +124,21 @@ def main() -> None:
         lines += ["", "start ![start](multiphase_square_t0000.png) end ![end](multiphase_square_final.png)", ""]
     else:
         lines.append(f"not available ({s['status'] if s else 'not run'})")
-    lines += ["", "## Sessile drop (free-slip wall, imposed static contact angle)", "",
+    lines += ["", "## Sessile drop (free-slip wall, imposed static contact angle, 6 ms, 10 particles per radius)", "",
               "Angle from the cap's area and height (robust); in brackets the base-width estimate "
-              "tan(theta/2) = 2H/w, which particles creeping along the wall pull down.", "",
+              "tan(theta/2) = 2H/w, which particles creeping along the wall pull down. The last row "
+              "is the 120 deg drop with the wall's Adami pressure in the pair term "
+              "(`physics.momentum.wall_pressure=extrapolated`) instead of each particle's own: the "
+              "Adami pressure mixes the liquid's Laplace pressure with the gas's at the contact line, "
+              "and its fall along the wall pushes the drop's bottom row outward.", "",
               "| imposed angle | measured angle | error [deg] | goal [deg] |", "|---|---|---|---|"]
-    for t in (60, 90, 120):
+    for t in (60, 90, 120, "120_extrapolated"):
         s = summary(f"sessile{t}")
         if s and s["metrics"]:
             v = s["metrics"]["contact_angle_deg"]
             w = s["metrics"].get("contact_angle_from_base_deg", {"value": float("nan")})
-            lines.append(f"| {t} | {v['value']:.1f} ({w['value']:.1f}) | {v['error']:.1f} | {v['tolerance']:.0f} |")
+            label = str(t).replace("_extrapolated", ", Adami wall pressure")
+            lines.append(f"| {label} | {v['value']:.1f} ({w['value']:.1f}) | {v['error']:.1f} | {v['tolerance']:.0f} |")
             src = WORK / f"sessile{t}" / "pictures" / "final.png"
             if src.exists():
                 shutil.copy(src, DOCS / f"multiphase_sessile{t}_final.png")

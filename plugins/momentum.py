@@ -16,7 +16,14 @@ phases, sums volumes instead of densities, so a density jump of 1000 is not smoo
     du_a/dt = g - (1/m_a) sum_b (V_a^2 + V_b^2) [ p~_ab F_ab r_ab - eta~_ab F_ab u_ab ] + Pi term
     p~_ab = (rho_b p_a + rho_a p_b)/(rho_a + rho_b),  eta~_ab = 2 mu_a mu_b/(mu_a + mu_b)
 
-with V = m/rho and F = W'(r)/r; next to a wall particle p~ = (p_a + p_b)/2.
+with V = m/rho and F = W'(r)/r. Next to a wall particle w the pair pressure is, by default
+(`wall_pressure: own`), particle a's own pressure carried hydrostatically to the wall,
+p~ = (p_a + p_w,a)/2 with p_w,a = p_a + rho_a g.(x_w - x_a); with `extrapolated` it is
+(p_a + p_w)/2 with the wall's Adami pressure. The Adami pressure is a Shepard average over the
+fluid around the wall particle, so at a contact line it mixes the liquid's Laplace pressure
+with the gas's; its variation along the wall then pushes the liquid's bottom row outward
+(measured: the foot of a sessile drop creeps along a free-slip wall). The own pressure has no
+such variation. Single-phase forms always use the Adami pressure.
 """
 from __future__ import annotations
 
@@ -40,11 +47,14 @@ class MomentumConfig(PluginConfig):
     interface_repulsion: float = F(0.0, ge=0.0, le=10.0,
                                    description="hu_adams form: extra pressure eps * p_background between "
                                                "particles of different phases (keeps the phases from mixing)")
+    wall_pressure: Literal["own", "extrapolated"] = F(
+        "own", description="hu_adams form next to walls: own, the particle's pressure carried hydrostatically "
+                           "to the wall particle; extrapolated, the wall's Adami pressure (mixes the phases at a contact line)")
 
 
 @njit(parallel=True, cache=True)
 def momentum_rates(offsets, idx, rij, r, f, u, u_visc, m, rho, p, phase, mobile, mu, c, g,
-                   form, alpha, h, eta2, p_int, du):
+                   form, alpha, h, eta2, p_int, wall_own, du):
     n, dim = u.shape
     for a in prange(n):
         if not mobile[a]:
@@ -69,6 +79,7 @@ def momentum_rates(offsets, idx, rij, r, f, u, u_visc, m, rho, p, phase, mobile,
             r2 = r[k] * r[k]
             va = 0.0  # assigned on every path: numba's parfor miscompiles it otherwise
             vb = 0.0
+            gr = 0.0
             if form == 3:  # Hu & Adams: inter-particle pressure and viscosity, volume weights
                 va = m[a] / rho[a]
                 vb = m[b] / rho[b]
@@ -76,6 +87,13 @@ def momentum_rates(offsets, idx, rij, r, f, u, u_visc, m, rho, p, phase, mobile,
                     pab = (rho[b] * p[a] + rho[a] * p[b]) / (rho[a] + rho[b])
                     if kb != ka:
                         pab += p_int
+                elif wall_own:  # p_w = p_a + rho_a g.(x_w - x_a), x_w - x_a = -r_ab
+                    gr += g[0] * rij[k, 0]
+                    if dim > 1:
+                        gr += g[1] * rij[k, 1]
+                    if dim > 2:
+                        gr += g[2] * rij[k, 2]
+                    pab = p[a] - 0.5 * rho[a] * gr
                 else:
                     pab = 0.5 * (p[a] + p[b])
                 pab *= (va * va + vb * vb) / (m[a] * m[b])  # so that fp = -m_b * pab * F below
@@ -168,7 +186,7 @@ class Momentum(Physics):
         momentum_rates(nb.offsets, nb.idx, nb.rij, nb.r, nb.f, P["u"], u_visc, P["m"],
                        P["rho"], P["p"], P["phase"], P["mobile"], self.mu, c, sim.gravity,
                        self.form, self.config.alpha, sim.h, self.config.eta * sim.h ** 2,
-                       self.p_interface, P.rate("u"))
+                       self.p_interface, self.config.wall_pressure == "own", P.rate("u"))
 
     def dt_limit(self, sim):
         P = sim.particles

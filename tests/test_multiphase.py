@@ -81,3 +81,19 @@ def test_contact_angle_measure_on_a_lattice_cap(theta):
     probe = ContactAngleCheck(ContactAngleConfig(phase="liquid"))
     measured, _, _ = probe.measure(sim)
     assert measured == pytest.approx(theta, abs=1.5)
+
+
+@pytest.mark.parametrize("theta", [60.0, 90.0, 120.0])
+def test_sessile_drop_settles_to_the_imposed_contact_angle(theta, tmp_path):
+    """A half-disc (90 deg) on a free-slip wall, 10 particles per radius, 3 ms (2 capillary
+    times): the measured angle is within 5 deg of the imposed one. Measured here: 64.8 / 93.9 /
+    124.3 at 3 ms; docs/multiphase.md runs the same case to 6 ms (64.5 / 92.3 / 121.1)."""
+    res = run_case_file("sessile_drop.yaml", tmp_path, f"physics.surface_tension.contact_angle={theta}",
+                        "time.t_end=3.0e-3", "output.snapshots=1")
+    assert res.summary["status"] == "completed"
+    angle = res.metrics["contact_angle_deg"]
+    assert angle["error"] < 5.0, angle
+    # the drop moved toward the imposed angle from its 90 deg start, not away from it
+    if theta != 90.0:
+        assert abs(angle["value"] - theta) < abs(90.0 - theta) / 2
+
