@@ -31,6 +31,8 @@ RUNS = {
     "rest_io_seed": ("drop_in_gas_rest.yaml", SEED),
     "rest_wa_seed": ("drop_in_gas_rest.yaml", WATER + SEED),
     "square40": ("square_drop.yaml", ["--set", "resolution.nx=71", "--set", "time.t_end=4e-3"]),
+    "square40_av": ("square_drop.yaml", ["--set", "resolution.nx=71", "--set", "time.t_end=4e-3",
+                                         "--set", "physics.momentum.alpha=0.05", "--set", "output.pictures=0"]),
     **{f"sessile{t}": ("sessile_drop.yaml", ["--set", f"physics.surface_tension.contact_angle={t}"])
        for t in (60, 90, 120)},
     "sessile120_extrapolated": ("sessile_drop.yaml", ["--set", "physics.surface_tension.contact_angle=120",
@@ -114,7 +116,10 @@ def main() -> None:
     if s and s["metrics"]:
         m = s["metrics"]
         lines += ["| metric | value | reference | error | goal |", "|---|---|---|---|---|"]
-        for k in ("radius_error", "shape_deviation", "pressure_jump", "spurious_speed", "escaped_particles"):
+        for k in ("radius_error", "shape_deviation", "pressure_jump", "spurious_speed", "spurious_speed_drop",
+                  "escaped_particles"):
+            if k not in m:
+                continue
             v = m[k]
             lines.append(f"| {k} | {v['value']:.4g} | {v['reference']:.4g} | {v['error']:.4g} | {v['tolerance']:.3g} |")
         for pic in ("t0000.png", "final.png", "series_drop_check.png"):
@@ -122,6 +127,18 @@ def main() -> None:
             if src.exists():
                 shutil.copy(src, DOCS / f"multiphase_square_{pic}")
         lines += ["", "start ![start](multiphase_square_t0000.png) end ![end](multiphase_square_final.png)", ""]
+        av = summary("square40_av")
+        if av and av["metrics"]:
+            m2 = av["metrics"]
+            lines += ["With Monaghan artificial viscosity alpha = 0.05 (`physics.momentum.alpha=0.05`; it acts "
+                      "mostly in the gas, whose sound speed is 29 times the liquid's): spurious speed "
+                      f"{m2['spurious_speed']['value']:.3g} sigma/mu_l (against {m['spurious_speed']['value']:.3g}), "
+                      f"Laplace jump error {m2['pressure_jump']['error']:.4f}, radius error "
+                      f"{m2['radius_error']['error']:.4f}"
+                      + (f", the drop's own largest speed {m2['spurious_speed_drop']['value']:.3g} sigma/mu_l"
+                         if "spurious_speed_drop" in m2 else "")
+                      + ". The largest speeds are in the gas; the liquid's (spurious_speed_drop) are "
+                      "about ten times smaller and still falling at 4 ms.", ""]
     else:
         lines.append(f"not available ({s['status'] if s else 'not run'})")
     lines += ["", "## Sessile drop (free-slip wall, imposed static contact angle, 6 ms, 10 particles per radius)", "",

@@ -7,6 +7,7 @@ Metrics at the end (R: the expected radius, sigma and mu of the drop's phase):
   pressure_jump      mean p inside |x - x_c| < R/2 minus mean p of the gas beyond R + 3h,
                      against sigma/R (2D) or 2 sigma/R (3D)
   spurious_speed     max |u| of the fluid at the end, in units of sigma/mu (reference 0)
+  spurious_speed_drop  the same over the drop's own particles (the gas's speeds excluded)
   escaped_particles  drop particles farther than R + 3 dx from x_c (reference 0)
   centroid_drift     |x_c(t_end) - x_c(0)| / R
 Series: kinetic energy and the largest speed against time.
@@ -80,7 +81,9 @@ class DropCheck(Physics):
         jump = float(P["p"][inside].mean() - P["p"][gas].mean()) if inside.any() and gas.any() else float("nan")
         jump_ref = sigma / R if sim.dim == 2 else 2 * sigma / R
         speed = float(np.linalg.norm(P["u"][P["mobile"] == 1], axis=1).max())
-        spurious = speed * mu / sigma if sigma > 0 and mu > 0 else float("nan")
+        speed_drop = float(np.linalg.norm(P["u"][drop], axis=1).max())
+        scale = mu / sigma if sigma > 0 and mu > 0 else float("nan")
+        spurious, spurious_drop = speed * scale, speed_drop * scale
         escaped = int(np.sum(drop & (d > R + 3 * sim.dx)))
         drift = float(np.linalg.norm(xc - self.x0) / R)
         out = {
@@ -89,6 +92,8 @@ class DropCheck(Physics):
             "shape_deviation": {"value": shape, "reference": 0.0, "error": shape, "tolerance": c.radius_tolerance},
             "spurious_speed": {"value": spurious, "reference": 0.0, "error": spurious,
                                "tolerance": c.spurious_tolerance},
+            "spurious_speed_drop": {"value": spurious_drop, "reference": 0.0, "error": spurious_drop,
+                                    "tolerance": c.spurious_tolerance},
             "escaped_particles": {"value": escaped, "reference": 0, "error": escaped, "tolerance": 0},
             "centroid_drift": {"value": drift, "reference": 0.0, "error": drift, "tolerance": 0.02},
             "max_kinetic_energy": {"value": float(np.max(self.e)), "reference": float(self.e[0]),
