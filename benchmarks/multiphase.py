@@ -35,6 +35,7 @@ RUNS = {
                                          "--set", "physics.momentum.alpha=0.05", "--set", "output.pictures=0"]),
     **{f"sessile{t}": ("sessile_drop.yaml", ["--set", f"physics.surface_tension.contact_angle={t}"])
        for t in (60, 90, 120)},
+    "cube16": ("cube_drop.yaml", []),
     "sessile120_extrapolated": ("sessile_drop.yaml", ["--set", "physics.surface_tension.contact_angle=120",
                                                       "--set", "physics.momentum.wall_pressure=extrapolated"]),
 }
@@ -139,6 +140,25 @@ def main() -> None:
                          if "spurious_speed_drop" in m2 else "")
                       + ". The largest speeds are in the gas; the liquid's (spurious_speed_drop) are "
                       "about ten times smaller and still falling at 4 ms.", ""]
+    else:
+        lines.append(f"not available ({s['status'] if s else 'not run'})")
+    s = summary("cube16")
+    lines += ["## Cube relaxing to a sphere (3D, 8 particles along the side, about 10 across the sphere, 3 ms)", ""]
+    if s and s["metrics"]:
+        m = s["metrics"]
+        lines += ["| metric | value | reference | error | goal |", "|---|---|---|---|---|"]
+        for k in ("radius_error", "shape_deviation", "pressure_jump", "spurious_speed", "spurious_speed_drop",
+                  "escaped_particles"):
+            if k in m:
+                v = m[k]
+                lines.append(f"| {k} | {v['value']:.4g} | {v['reference']:.4g} | {v['error']:.4g} | {v['tolerance']:.3g} |")
+        lines += ["", f"{s['steps']} steps, {s.get('wall_s', float('nan')):.0f} s on this machine. "
+                  "The resolution is coarse (the sphere is 10 particles across); no convergence study in 3D yet.", ""]
+        for pic in ("t0000.png", "final.png"):
+            src = WORK / "cube16" / "pictures" / pic
+            if src.exists():
+                shutil.copy(src, DOCS / f"multiphase_cube_{pic}")
+        lines += ["start ![start](multiphase_cube_t0000.png) end ![end](multiphase_cube_final.png)", ""]
     else:
         lines.append(f"not available ({s['status'] if s else 'not run'})")
     lines += ["", "## Sessile drop (free-slip wall, imposed static contact angle, 6 ms, 10 particles per radius)", "",

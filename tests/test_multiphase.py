@@ -97,3 +97,38 @@ def test_sessile_drop_settles_to_the_imposed_contact_angle(theta, tmp_path):
     if theta != 90.0:
         assert abs(angle["value"] - theta) < abs(90.0 - theta) / 2
 
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_curvature_of_a_lattice_drop_in_2d_and_3d(dim):
+    """kappa on the liquid's interface particles of a circle (2D) or sphere (3D) cut from the
+    lattice, 8 particles per radius, matches (dim - 1)/R on average: measured +1.4 % (2D) and
+    +6.0 % (3D) at the first evaluation, asserted within 10 %. (Particle by particle the jagged
+    lattice surface scatters kappa by about 50 %.)"""
+    import numpy as np
+
+    from sphkit.simulation import Simulation
+
+    dx, R = 1e-4 / 8, 1e-4
+    L = 2.0 * R + 6 * dx
+    box = {"lo": [-L] * dim, "hi": [L] * dim}
+    raw = {"name": "lattice_drop", "dimension": dim,
+           "domain": {**box, "periodic": [True] * dim},
+           "resolution": {"dx": dx, "h_over_dx": 1.3, "kernel": "cubic_spline"},
+           "materials": {"pair": "water/air"},
+           "phases": {"liquid": {"mu": 0.2}, "gas": {}},
+           "bodies": [{"shape": "box", **box, "phase": "gas"},
+                      {"shape": "circle" if dim == 2 else "sphere", "center": [0.0] * dim, "radius": R,
+                       "phase": "liquid"}],
+           "time": {"t_end": 1e-6}, "output": {"snapshots": 1, "pictures": 0}}
+    sim = Simulation(case_from(raw))
+    sim.setup()
+    sim.evaluate()
+    st = sim.physics["surface_tension"]
+    P = sim.particles
+    liquid = sim.phases.names.index("liquid")
+    r = np.linalg.norm(P["x"], axis=1)
+    band = (P["phase"] == liquid) & (st.valid == 1) & (r > R - 1.5 * dx)
+    kappa = st.kappa[band]
+    assert band.sum() > 10
+    assert np.mean(kappa) == pytest.approx((dim - 1) / R, rel=0.10)
