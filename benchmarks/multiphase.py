@@ -102,11 +102,15 @@ def main() -> None:
     fig.tight_layout()
     fig.savefig(DOCS / "multiphase_drop_at_rest_ke.png")
     plt.close(fig)
-    lines += ["", "The Hu-Adams runs use `physics.momentum.interface_repulsion: 0.5` (in the case file): "
+    lines += ["", "The Hu-Adams runs use `physics.momentum.interface_repulsion: 0.1` (in the case file): "
               "without it the drop sheds particles into the gas within two capillary times (measured "
-              "at 24 particles across the box: 23-40 particles escaped). The repulsion opens a gap of "
-              "about one particle spacing between the phases (see the pictures). The seed's plain form "
-              "(mass continuity, (p_a + p_b)/(rho_a rho_b)) fails within a few steps at both ratios.",
+              "at 24 particles across the box: 23-40 particles escaped; with artificial viscosity "
+              "alpha = 0.05 instead, 33 escaped). Scanned on the iso-octane drop: repulsion 0.05 / 0.1 / "
+              "0.25 / 0.5 p_background give Laplace-jump errors 8.2 / 3.9 / 5.8 / 18 % and centroid "
+              "drifts 1.0 / 0.003 / 1.9 / 0.5 % of R, none loses a particle. On the viscous square drop "
+              "the repulsion hurts (0.1: spurious speed 4.2 sigma/mu, jump 12 % off at 30 particles per "
+              "side), so it is off by default. The seed's plain form (mass continuity, "
+              "(p_a + p_b)/(rho_a rho_b)) fails within a few steps at both ratios.",
               "", "![kinetic energy of the drop at rest](multiphase_drop_at_rest_ke.png)", ""]
     for name in ("rest_io", "rest_wa", "rest_io_seed", "rest_wa_seed"):
         if (DOCS / f"multiphase_{name}_final.png").exists():

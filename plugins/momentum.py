@@ -177,7 +177,11 @@ class Momentum(Physics):
         return form
 
     def plan_notes(self, scene):
-        return [f"pressure/viscous form: {self.resolved_form(scene)}"]
+        form = self.resolved_form(scene)
+        note = f"pressure/viscous form: {form}"
+        if form == "hu_adams" and scene.n_wall:
+            note += f"; wall pressure: {self.config.wall_pressure}"
+        return [note]
 
     def rates(self, sim):
         P, nb = sim.particles, sim.nbrs
