@@ -36,6 +36,7 @@ RUNS = {
     **{f"sessile{t}": ("sessile_drop.yaml", ["--set", f"physics.surface_tension.contact_angle={t}"])
        for t in (60, 90, 120)},
     "cube16": ("cube_drop.yaml", []),
+    "impact": ("drop_impact.yaml", []),
     "sessile120_extrapolated": ("sessile_drop.yaml", ["--set", "physics.surface_tension.contact_angle=120",
                                                       "--set", "physics.momentum.wall_pressure=extrapolated"]),
 }
@@ -186,6 +187,25 @@ def main() -> None:
         else:
             lines.append(f"| {t} | {s['status'] if s else 'not run'} | | |")
     lines += ["", " ".join(f"![{t}](multiphase_sessile{t}_final.png)" for t in (60, 90, 120)), ""]
+    s = summary("impact")
+    lines += ["", "## Drop impact, first look (iso-octane, D = 50 µm, U = 2 m/s, isothermal, 2D planar, 16 particles across)", ""]
+    if s and s["metrics"]:
+        m = s["metrics"]
+        lines += [f"We = {m['weber']['value']:.1f}, Re = {m['reynolds']['value']:.0f}. Largest spreading factor "
+                  f"beta_max = {m['beta_max']['value']:.2f} at t = {m['t_beta_max']['value']:.2f} D/U; apex height "
+                  f"at the end (3 D/U) {m['final_height']['value']:.2f} D; {s['steps']} steps, {s['wall_s']:.0f} s. "
+                  f"For orientation only, Pasandideh-Fard et al.'s axisymmetric correlation gives "
+                  f"{m['beta_max']['reference']:.2f} at theta = 90 deg; for the same film thickness t a planar "
+                  "drop covers a wider base (W t = pi D^2/4 against pi W^2 t/4 = pi D^3/6), so this is no validation. Heat, evaporation and the regime map "
+                  "are not in this run.", ""]
+        for pic in ("t0001.png", "t0002.png", "final.png", "series_impact_spreading.png"):
+            src = WORK / "impact" / "pictures" / pic
+            if src.exists():
+                shutil.copy(src, DOCS / f"multiphase_impact_{pic}")
+        lines += [" ".join(f"![{p}](multiphase_impact_{p})" for p in ("t0001.png", "t0002.png", "final.png",
+                                                                    "series_impact_spreading.png")), ""]
+    else:
+        lines.append(f"not available ({s['status'] if s else 'not run'})")
     (DOCS / "multiphase.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 

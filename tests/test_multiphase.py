@@ -132,3 +132,26 @@ def test_curvature_of_a_lattice_drop_in_2d_and_3d(dim):
     kappa = st.kappa[band]
     assert band.sum() > 10
     assert np.mean(kappa) == pytest.approx((dim - 1) / R, rel=0.10)
+
+
+def test_impact_spreading_probe_on_a_lattice_film():
+    """The spreading probe reads the width of a liquid film on the wall and its apex height:
+    a film 3 D wide and D/4 thick, built on a lattice, gives beta = 3 and height 0.25."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from sphkit_plugins.impact_spreading import ImpactSpreading, ImpactSpreadingConfig
+
+    D, dx = 5e-5, 2.5e-6
+    xs = (np.arange(60) + 0.5) * dx - 1.5 * D  # 60 dx = 3 D
+    ys = (np.arange(5) + 0.5) * dx               # 5 dx = D/4
+    X, Y = np.meshgrid(xs, ys, indexing="ij")
+    n = X.size
+    P = {"x": np.stack([X.ravel(), Y.ravel()], 1), "phase": np.zeros(n, int),
+         "mobile": np.ones(n, np.int8), "m": np.ones(n)}
+    sim = SimpleNamespace(particles=P, dx=dx, t=0.0, phases=SimpleNamespace(names=["liquid"]))
+    probe = ImpactSpreading(ImpactSpreadingConfig(phase="liquid", diameter=D, speed=2.0))
+    probe.setup(sim)
+    assert probe.beta[-1] == pytest.approx(3.0, rel=1e-9)
+    assert probe.height[-1] == pytest.approx(0.25, rel=1e-9)

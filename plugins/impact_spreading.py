@@ -1,0 +1,90 @@
+"""Spreading of a drop that hits a wall: the wetted width and the drop's height against time.
+
+    beta(t) = (x_max - x_min + dx) / D   over the drop's particles within 1.5 dx of the wall
+    height(t) = (y_max - y_wall + dx/2) / D   over the drop's particles within 2 dx of its
+                                              centre line x_c (the apex height; a splashed
+                                              droplet elsewhere does not count)
+
+Metrics: beta_max and the time it is reached, in units of D/U (U the impact speed), and the
+final height. There is no pass/fail reference: the published correlations (Pasandideh-Fard et
+al. 1996; Clanet et al. 2004) are for axisymmetric drops, and this probe also runs in 2D
+(planar) scenes, where the spreading differs; the summary names the 3D correlation value only
+for orientation.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from pydantic import Field as F
+
+from sphkit.api import Physics, PluginConfig, hookimpl
+
+
+class ImpactSpreadingConfig(PluginConfig):
+    phase: str = F(description="the drop's phase")
+    diameter: float = F(gt=0.0, description="drop diameter D [m]")
+    speed: float = F(gt=0.0, description="impact speed U [m/s]")
+    wall_y: float = F(0.0, description="height of the wall surface [m]")
+    every: int = F(20, ge=1, description="sample every this many steps")
+
+
+class ImpactSpreading(Physics):
+    name = "impact_spreading"
+    stage = "analysis"
+    section = "analysis"
+    summary = "spreading factor and height of a drop hitting a wall"
+    Config = ImpactSpreadingConfig
+
+    def setup(self, sim):
+        if self.config.phase not in sim.phases.names:
+            raise ValueError(f"analysis.impact_spreading.phase {self.config.phase!r} is not a phase")
+        self.k = sim.phases.names.index(self.config.phase)
+        self.t, self.beta, self.height = [], [], []
+        self.calls = 0
+        self._sample(sim)
+
+    def _sample(self, sim):
+        P, c = sim.particles, self.config
+        drop = (P["phase"] == self.k) & (P["mobile"] == 1)
+        x = P["x"][drop]
+        y = x[:, 1] - c.wall_y
+        foot = x[y < 1.5 * sim.dx, 0]
+        beta = (float(np.ptp(foot)) + sim.dx) / c.diameter if foot.size else 0.0
+        self.t.append(sim.t)
+        self.beta.append(beta)
+        xc = float(np.average(x[:, 0], weights=P["m"][drop]))
+        centre = np.abs(x[:, 0] - xc) < 2.0 * sim.dx
+        apex = float(y[centre].max()) if centre.any() else -0.5 * sim.dx
+        self.height.append((apex + 0.5 * sim.dx) / c.diameter)
+
+    def after_step(self, sim):
+        self.calls += 1
+        if self.calls % self.config.every == 0:
+            self._sample(sim)
+
+    def diagnostics(self, sim):
+        self._sample(sim)
+        c = self.config
+        props = sim.scene.phases[c.phase]
+        rho, sigma, mu = props["rho0"], props.get("sigma") or float("nan"), props.get("mu") or float("nan")
+        we, re = rho * c.speed ** 2 * c.diameter / sigma, rho * c.speed * c.diameter / mu
+        theta = math.radians(getattr(getattr(sim.physics.get("surface_tension"), "config", None),
+                                     "contact_angle", None) or 90.0)
+        pf = math.sqrt((we + 12.0) / (3.0 * (1.0 - math.cos(theta)) + 4.0 * we / math.sqrt(re)))
+        i = int(np.argmax(self.beta))
+        nan = float("nan")
+        return {"beta_max": {"value": self.beta[i], "reference": pf, "error": nan, "tolerance": nan},
+                "t_beta_max": {"value": self.t[i] * c.speed / c.diameter, "reference": nan, "error": nan,
+                               "tolerance": nan},
+                "final_height": {"value": self.height[-1], "reference": nan, "error": nan, "tolerance": nan},
+                "weber": {"value": we, "reference": nan, "error": nan, "tolerance": nan},
+                "reynolds": {"value": re, "reference": nan, "error": nan, "tolerance": nan}}
+
+    def series(self):
+        return {"t": np.array(self.t), "spreading_factor": np.array(self.beta), "height": np.array(self.height)}
+
+
+@hookimpl
+def sphkit_physics():
+    return [ImpactSpreading]
