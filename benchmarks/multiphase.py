@@ -57,6 +57,20 @@ def summary(name: str) -> dict | None:
     return json.loads(f.read_text()) if f.exists() else None
 
 
+DROP_METRICS = ("radius_error", "shape_deviation", "pressure_jump", "spurious_speed", "spurious_speed_drop",
+                "escaped_particles")
+
+
+def drop_table(metrics: dict) -> list[str]:
+    """Markdown rows of drop_check's metrics (those the run has)."""
+    rows = ["| metric | value | reference | error | goal |", "|---|---|---|---|---|"]
+    for k in DROP_METRICS:
+        if k in metrics:
+            v = metrics[k]
+            rows.append(f"| {k} | {v['value']:.4g} | {v['reference']:.4g} | {v['error']:.4g} | {v['tolerance']:.3g} |")
+    return rows
+
+
 def main() -> None:
     p = argparse.ArgumentParser()
     p.add_argument("--reuse", action="store_true", help="do not run; use the finished runs in the work folder")
@@ -121,13 +135,7 @@ def main() -> None:
     lines += ["## Square drop relaxing to a circle (40 particles across the final diameter, t = 4 ms ≈ 2.5 capillary times)", ""]
     if s and s["metrics"]:
         m = s["metrics"]
-        lines += ["| metric | value | reference | error | goal |", "|---|---|---|---|---|"]
-        for k in ("radius_error", "shape_deviation", "pressure_jump", "spurious_speed", "spurious_speed_drop",
-                  "escaped_particles"):
-            if k not in m:
-                continue
-            v = m[k]
-            lines.append(f"| {k} | {v['value']:.4g} | {v['reference']:.4g} | {v['error']:.4g} | {v['tolerance']:.3g} |")
+        lines += drop_table(m)
         for pic in ("t0000.png", "final.png", "series_drop_check.png"):
             src = WORK / "square40" / "pictures" / pic
             if src.exists():
@@ -151,12 +159,7 @@ def main() -> None:
     lines += ["## Cube relaxing to a sphere (3D, 8 particles along the side, about 10 across the sphere, 3 ms)", ""]
     if s and s["metrics"]:
         m = s["metrics"]
-        lines += ["| metric | value | reference | error | goal |", "|---|---|---|---|---|"]
-        for k in ("radius_error", "shape_deviation", "pressure_jump", "spurious_speed", "spurious_speed_drop",
-                  "escaped_particles"):
-            if k in m:
-                v = m[k]
-                lines.append(f"| {k} | {v['value']:.4g} | {v['reference']:.4g} | {v['error']:.4g} | {v['tolerance']:.3g} |")
+        lines += drop_table(m)
         lines += ["", f"{s['steps']} steps, {s.get('wall_s', float('nan')):.0f} s on this machine. "
                   "The resolution is coarse (the sphere is 10 particles across); no convergence study in 3D yet.", ""]
         for pic in ("t0000.png", "final.png"):

@@ -36,7 +36,7 @@ class ContactAngleCheck(Physics):
     def measure(self, sim) -> tuple[float, float, float]:
         """(theta from area and height, theta from height and base width, H) in degrees, m."""
         P = sim.particles
-        k = sim.phases.names.index(self.config.phase)
+        k = self.phase_index(sim, self.config.phase)
         drop = (P["phase"] == k) & (P["mobile"] == 1)
         x = P["x"][drop]
         y = x[:, 1] - self.config.wall_y

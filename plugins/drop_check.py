@@ -40,9 +40,7 @@ class DropCheck(Physics):
 
 
     def setup(self, sim):
-        if self.config.phase not in sim.phases.names:
-            raise ValueError(f"analysis.drop_check.phase {self.config.phase!r} is not a phase")
-        self.k = sim.phases.names.index(self.config.phase)
+        self.k = self.phase_index(sim, self.config.phase)
         self.x0 = self._centroid(sim)
         self.t, self.e, self.v = [], [], []
         self.after_step(sim)

@@ -37,9 +37,7 @@ class ImpactSpreading(Physics):
     Config = ImpactSpreadingConfig
 
     def setup(self, sim):
-        if self.config.phase not in sim.phases.names:
-            raise ValueError(f"analysis.impact_spreading.phase {self.config.phase!r} is not a phase")
-        self.k = sim.phases.names.index(self.config.phase)
+        self.k = self.phase_index(sim, self.config.phase)
         self.t, self.beta, self.height = [], [], []
         self.calls = 0
         self._sample(sim)

@@ -155,3 +155,11 @@ def test_impact_spreading_probe_on_a_lattice_film():
     probe.setup(sim)
     assert probe.beta[-1] == pytest.approx(3.0, rel=1e-9)
     assert probe.height[-1] == pytest.approx(0.25, rel=1e-9)
+
+
+def test_probe_with_an_unknown_phase_names_the_field(case_raw):
+    from sphkit.simulation import Simulation
+
+    raw = case_raw("square_drop.yaml", analysis__drop_check__phase="oil")
+    with pytest.raises(ValueError, match=r"analysis\.drop_check\.phase: 'oil' is not a phase.*liquid"):
+        Simulation(case_from(raw)).setup()

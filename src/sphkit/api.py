@@ -129,6 +129,14 @@ class Physics:
         """A time-step estimate before the run (for the plan); None if no limit."""
         return None
 
+    def phase_index(self, sim, name: str, key: str = "phase") -> int:
+        """Index of phase `name` in sim.phases, or an error naming this plugin's config field."""
+        names = list(sim.phases.names)
+        if name not in names:
+            raise ValueError(f"{self.section}.{self.name}.{key}: {name!r} is not a phase of the case "
+                             f"(phases: {', '.join(names)})")
+        return names.index(name)
+
 
 __all__ = [
     "STAGES", "PluginConfig", "PhaseProperty", "Scene", "Physics", "Field", "hookimpl",
