@@ -18,7 +18,10 @@ phases, sums volumes instead of densities, so a density jump of 1000 is not smoo
 
 with V = m/rho and F = W'(r)/r. Next to a wall particle w the pair pressure is, by default
 (`wall_pressure: own`), particle a's own pressure carried hydrostatically to the wall,
-p~ = (p_a + p_w,a)/2 with p_w,a = p_a + rho_a g.(x_w - x_a); with `extrapolated` it is
+p~ = (p_a + p_w,a)/2 with p_w,a = p_a + rho_a g.(x_w - x_a), never below zero (a wall does not
+pull on fluid under tension). Clamping at the background pressure instead, as the walls plugin
+does for the Adami pressure, biased the sessile drops toward larger angles (90 deg read 95.0
+instead of 92.3: the wall pushes low-pressure gas away but never pulls). With `extrapolated` it is
 (p_a + p_w)/2 with the wall's Adami pressure. The Adami pressure is a Shepard average over the
 fluid around the wall particle, so at a contact line it mixes the liquid's Laplace pressure
 with the gas's; its variation along the wall then pushes the liquid's bottom row outward
@@ -93,7 +96,7 @@ def momentum_rates(offsets, idx, rij, r, f, u, u_visc, m, rho, p, phase, mobile,
                         gr += g[1] * rij[k, 1]
                     if dim > 2:
                         gr += g[2] * rij[k, 2]
-                    pab = p[a] - 0.5 * rho[a] * gr
+                    pab = max(p[a] - 0.5 * rho[a] * gr, 0.0)
                 else:
                     pab = 0.5 * (p[a] + p[b])
                 pab *= (va * va + vb * vb) / (m[a] * m[b])  # so that fp = -m_b * pab * F below
