@@ -65,7 +65,7 @@ def test_contact_angle_measure_on_a_lattice_cap(theta):
 
     import numpy as np
 
-    from sphkit_plugins.contact_angle_check import ContactAngleCheck, ContactAngleConfig
+    from sphkit_plugins.probes.contact_angle_check import ContactAngleCheck, ContactAngleConfig
 
     dx, R = 1e-5, 5e-4
     t = math.radians(theta)
@@ -141,7 +141,7 @@ def test_impact_spreading_probe_on_a_lattice_film():
 
     import numpy as np
 
-    from sphkit_plugins.impact_spreading import ImpactSpreading, ImpactSpreadingConfig
+    from sphkit_plugins.probes.impact_spreading import ImpactSpreading, ImpactSpreadingConfig
 
     D, dx = 5e-5, 2.5e-6
     xs = (np.arange(60) + 0.5) * dx - 1.5 * D  # 60 dx = 3 D

@@ -1,0 +1,1 @@
+"""Material backends offered through the sphkit_material_backends hook."""

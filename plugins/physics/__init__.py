@@ -1,0 +1,1 @@
+"""Physics plugins: each declares pair terms over relations (see sphkit.terms)."""

@@ -1,0 +1,1 @@
+"""Validation probes: measure a run against an analytical or published answer."""
