@@ -128,8 +128,8 @@ def test_curvature_of_a_lattice_drop_in_2d_and_3d(dim):
     P = sim.particles
     liquid = sim.phases.names.index("liquid")
     r = np.linalg.norm(P["x"], axis=1)
-    band = (P["phase"] == liquid) & (st.valid == 1) & (r > R - 1.5 * dx)
-    kappa = st.kappa[band]
+    band = (P["phase"] == liquid) & (P["st_valid"] == 1) & (r > R - 1.5 * dx)
+    kappa = P["st_kappa"][band]
     assert band.sum() > 10
     assert np.mean(kappa) == pytest.approx((dim - 1) / R, rel=0.10)
 

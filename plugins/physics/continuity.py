@@ -8,16 +8,24 @@
 The second line is the delta-SPH density diffusion of Molteni & Colagrossi (2009) with the
 hydrostatic correction rho^H_ab = rho_0 g.r_ab/c^2 (Fourtakis et al.), between fluid
 particles of one phase; delta = 0 switches it off.
+
+Walls are not a phase: a wall particle w presents to fluid particle a the mass
+rho_0,a V_w (mass form) or the volume rho_0,a V_w / rho_w,a (volume form), with V_w its
+geometric volume and rho_w,a the density of a's phase at the wall's pressure (both from the
+walls plugin), so relabelling a wall changes nothing.
+
+Provides the per-phase constants `c` (sound speed) and `p_r` (background pressure).
 """
 from __future__ import annotations
 
 from typing import Literal
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 from pydantic import Field as F
 
-from sphkit.api import Field, PhaseProperty, Physics, PluginConfig, hookimpl
+from sphkit.api import Field, PairTerm, PhaseProperty, Physics, PluginConfig, hookimpl
+from sphkit.operators import dot_diff, dot_r
 
 
 class ContinuityConfig(PluginConfig):
@@ -33,43 +41,43 @@ class ContinuityConfig(PluginConfig):
                                     "common_stiffness, c_k = sqrt(B / rho_k) with B = rho_heavy (factor U_ref)^2")
 
 
-@njit(parallel=True, cache=True)
-def equation_of_state(rho, phase, mobile, c, rho0, p_r, p):
-    for i in prange(rho.size):
-        k = phase[i]
-        p[i] = c[k] * c[k] * (rho[i] - rho0[k]) + p_r[k]
+@njit(inline="always")
+def equation_of_state(a, rho, phase, c, rho0, p_r, p):
+    k = phase[a]
+    p[a] = c[k] * c[k] * (rho[a] - rho0[k]) + p_r[k]
 
 
-@njit(parallel=True, cache=True)
-def continuity_rates(offsets, idx, rij, r, f, u, m, rho, phase, mobile, c, rho0, g,
-                     volume_form, delta, h, eta2, drho):
-    n, dim = u.shape
-    for a in prange(n):
-        if not mobile[a]:
-            continue
-        acc = 0.0
-        diff = 0.0
-        ka = phase[a]
-        hydro = rho0[ka] / (c[ka] * c[ka])
-        for k in range(offsets[a], offsets[a + 1]):
-            if f[k] == 0.0:
-                continue
-            b = idx[k]
-            dot = 0.0
-            for d in range(dim):
-                dot += (u[a, d] - u[b, d]) * rij[k, d]
-            if volume_form:
-                acc += rho[a] * m[b] / rho[b] * dot * f[k]
-            else:
-                acc += m[b] * dot * f[k]
-            if delta > 0.0 and mobile[b] and phase[b] == ka:
-                gr = 0.0
-                for d in range(dim):
-                    gr += g[d] * rij[k, d]
-                drho_ab = rho[a] - rho[b] - hydro * gr
-                r2 = r[k] * r[k]
-                diff += 2.0 * drho_ab * f[k] * r2 / ((r2 + eta2) * rho[b]) * m[b]
-        drho[a] += acc + delta * h * c[ka] * diff
+@njit(inline="always")
+def mass_divergence(a, b, f, rx, ry, rz, dim, u, m):
+    return m[b] * dot_diff(u, a, b, rx, ry, rz, dim) * f
+
+
+@njit(inline="always")
+def volume_divergence(a, b, f, rx, ry, rz, dim, u, m, rho):
+    return rho[a] * m[b] / rho[b] * dot_diff(u, a, b, rx, ry, rz, dim) * f
+
+
+@njit(inline="always")
+def wall_mass_divergence(a, b, f, rx, ry, rz, dim, u, phase, rho0, V_wall):
+    """The wall's mass as the fluid's own reference density times the wall's volume."""
+    return rho0[phase[a]] * V_wall[b] * dot_diff(u, a, b, rx, ry, rz, dim) * f
+
+
+@njit(inline="always")
+def wall_volume_divergence(a, b, f, rx, ry, rz, dim, u, rho, phase, rho0, V_wall, rho_wall):
+    """The wall's volume as the fluid sees it: rho0_a V_w / rho_w,a (its density at p_w)."""
+    ka = phase[a]
+    vb = rho0[ka] * V_wall[b] / rho_wall[b, ka]
+    return rho[a] * vb * dot_diff(u, a, b, rx, ry, rz, dim) * f
+
+
+@njit(inline="always")
+def delta_sph(a, b, r, f, rx, ry, rz, dim, m, rho, phase, c, rho0, delta, eta2, g, h):
+    ka = phase[a]
+    hydro = rho0[ka] / (c[ka] * c[ka])
+    drho_ab = rho[a] - rho[b] - hydro * dot_r(g, rx, ry, rz, dim)
+    r2 = r * r
+    return delta * h * c[ka] * (2.0 * drho_ab * f * r2 / ((r2 + eta2) * rho[b]) * m[b])
 
 
 class Continuity(Physics):
@@ -77,6 +85,7 @@ class Continuity(Physics):
     stage = "density"
     summary = "density from the continuity equation; pressure from p = c^2 (rho - rho_r) + p_r"
     Config = ContinuityConfig
+    provides = ("c", "p_r")
     phase_properties = {
         "sound_speed": PhaseProperty(None, "artificial sound speed c [m/s]; default: auto", ge=0.0),
         "p_background": PhaseProperty(0.0, "background pressure p_r [Pa]"),
@@ -156,22 +165,29 @@ class Continuity(Physics):
             k = P["phase"][given]
             c = sim.phases["c"][k]
             P["rho"][given] = sim.phases["rho0"][k] + (p0[given] - sim.phases["p_r"][k]) / c ** 2
-        self._eos(sim)
+        fluid = P["mobile"] == 1  # the initial pressure, for the first snapshot
+        k = P["phase"][fluid]
+        P["p"][fluid] = (sim.phases["c"][k] ** 2 * (P["rho"][fluid] - sim.phases["rho0"][k])
+                         + sim.phases["p_r"][k])
 
-    def _eos(self, sim):
-        P = sim.particles
-        equation_of_state(P["rho"], P["phase"], P["mobile"], sim.phases["c"],
-                          sim.phases["rho0"], sim.phases["p_r"], P["p"])
+    def pair_terms(self, scene):
+        volume = self.resolved_form(scene) == "volume"
+        terms = [
+            PairTerm("equation_of_state", "fluid", finish=equation_of_state, writes=("p",),
+                     hook="prepare"),
+            PairTerm("divergence", "fluid-fluid", into=("rate:rho",),
+                     pair=volume_divergence if volume else mass_divergence),
+        ]
+        if self.config.delta > 0:
+            terms.append(PairTerm("delta_sph", "same-phase", pair=delta_sph, into=("rate:rho",),
+                                  args=("delta", "eta2", "g")))
+        if scene.n_wall:
+            terms.append(PairTerm("wall_divergence", "fluid-wall", into=("rate:rho",),
+                                  pair=wall_volume_divergence if volume else wall_mass_divergence))
+        return terms
 
-    def prepare(self, sim):
-        self._eos(sim)
-
-    def rates(self, sim):
-        P, nb, cfg = sim.particles, sim.nbrs, self.config
-        continuity_rates(nb.offsets, nb.idx, nb.rij, nb.r, nb.f, P["u"], P["m"], P["rho"],
-                         P["phase"], P["mobile"], sim.phases["c"], sim.phases["rho0"],
-                         sim.gravity, self.resolved_form(sim.scene) == "volume", cfg.delta, sim.h,
-                         cfg.eta * sim.h ** 2, P.rate("rho"))
+    def pair_args(self, sim):
+        return {"delta": self.config.delta, "eta2": self.config.eta * sim.h ** 2, "g": sim.gravity}
 
     def dt_limit(self, sim):
         return 0.25 * sim.h / (float(np.max(sim.phases["c"])) + sim.max_speed)

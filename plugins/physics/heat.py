@@ -8,7 +8,9 @@ temperature T_w conducts into the fluid through the same operator; its particles
 mirrored value 2 T_w - sum_f T_f W / sum_f W before each evaluation (as Adami et al. mirror
 the velocity for no-slip), which puts T = T_w on the wall surface; "held" keeps them at T_w,
 which measured puts the surface at the first wall layer, dx/2 too deep. A wall body without a
-temperature is adiabatic (it takes no part in the sums). dt limit 0.1 h^2 / alpha_max.
+temperature is adiabatic (it takes no part in the sums). Walls are not a phase: a fluid
+particle a meets a wall with its own conductivity (2 kappa_a) and the volume the wall presents
+to a's phase (see the walls plugin). dt limit 0.1 h^2 / alpha_max.
 """
 from __future__ import annotations
 
@@ -17,10 +19,10 @@ from typing import Literal
 import numpy as np
 from pydantic import Field as F
 
-from numba import njit, prange
+from numba import njit
 
-from sphkit.api import Field, PhaseProperty, Physics, PluginConfig, hookimpl
-from sphkit.operators import MEANS, diffusion_rate
+from sphkit.api import Field, PairTerm, PhaseProperty, Physics, PluginConfig, hookimpl
+from sphkit.operators import MEANS, diffusion_flux, pair_coefficient
 
 
 class HeatConfig(PluginConfig):
@@ -41,19 +43,37 @@ def require(phases: dict, props: tuple[str, ...], used: list[str], who: str) -> 
                 raise ValueError(f"phases.{name}.{prop} is needed by {who}; set it in the case")
 
 
-@njit(parallel=True, cache=True)
-def mirror_wall_temperature(offsets, idx, w, mobile, couples, T_wall, T):
-    for a in prange(T.size):
-        if mobile[a] or not couples[a]:
-            continue
-        sw = 0.0
-        st = 0.0
-        for k in range(offsets[a], offsets[a + 1]):
-            b = idx[k]
-            if mobile[b] and w[k] > 0.0:
-                sw += w[k]
-                st += w[k] * T[b]
-        T[a] = 2.0 * T_wall[a] - st / sw if sw > 0.0 else T_wall[a]
+@njit(inline="always")
+def wall_fluid_temperature(a, b, w, T):
+    return w, w * T[b]
+
+
+@njit(inline="always")
+def mirror_temperature(a, acc, T, T_wall, T_couples):
+    """A wall particle at T_w carries 2 T_w - (fluid average), so T_w holds on the surface."""
+    if T_couples[a]:
+        T[a] = 2.0 * T_wall[a] - acc[1] / acc[0] if acc[0] > 0.0 else T_wall[a]
+
+
+@njit(inline="always")
+def conduction(a, b, r, f, m, rho, phase, T, kappa, cp, mean, eta2):
+    ka = kappa[phase[a]]
+    if ka == 0.0:
+        return 0.0
+    kb = kappa[phase[b]]
+    kab = ka if kb == 0.0 else pair_coefficient(ka, kb, mean)  # b without kappa holds its T
+    return diffusion_flux(m[b] / rho[b], rho[a], kab, f, r, eta2, T[a] - T[b]) / cp[phase[a]]
+
+
+@njit(inline="always")
+def wall_conduction(a, b, r, f, rho, phase, T, T_couples, rho0, V_wall, rho_wall, kappa, cp, eta2):
+    """An isothermal wall with the fluid's own conductivity (2 kappa_a: the harmonic mean of
+    kappa_a with itself) and the volume the wall presents to a; adiabatic walls take no part."""
+    ka = kappa[phase[a]]
+    if ka == 0.0 or not T_couples[b]:
+        return 0.0
+    vb = rho0[phase[a]] * V_wall[b] / rho_wall[b, phase[a]]
+    return diffusion_flux(vb, rho[a], 2.0 * ka, f, r, eta2, T[a] - T[b]) / cp[phase[a]]
 
 
 class Heat(Physics):
@@ -99,7 +119,6 @@ class Heat(Physics):
         fluid_T = P["T"][~fixed & given]
         P["T"][fixed & ~given] = fluid_T.mean() if fluid_T.size else 0.0  # display only
         P["T_wall"][:] = P["T"]
-        self.mirror = self.config.wall_temperature == "mirrored" and bool((fixed & given).any())
         used = sorted({sim.phases.names[k] for k in np.unique(P["phase"][P["T_couples"] == 1])})
         require(sim.scene.phases, ("kappa", "cp"), used, "heat")
         self.kappa = np.nan_to_num(sim.phases["kappa"])
@@ -108,17 +127,21 @@ class Heat(Physics):
         self.alpha_max = float(np.max(alpha[[sim.phases.names.index(p) for p in used]]))
         self.mean = MEANS[self.config.conductivity_mean]
 
-    def prepare(self, sim):
-        if self.mirror:
-            P, nb = sim.particles, sim.nbrs
-            mirror_wall_temperature(nb.offsets, nb.idx, nb.w, P["mobile"], P["T_couples"],
-                                    P["T_wall"], P["T"])
+    def pair_terms(self, scene):
+        terms = [PairTerm("conduction", "fluid-fluid", pair=conduction, into=("rate:T",),
+                          args=("kappa", "cp", "mean", "eta2"))]
+        if scene.n_wall:
+            terms.append(PairTerm("wall_conduction", "fluid-wall", pair=wall_conduction,
+                                  into=("rate:T",), args=("kappa", "cp", "eta2")))
+            if self.config.wall_temperature == "mirrored":
+                terms.append(PairTerm("mirror_wall_temperature", "wall-fluid", hook="prepare",
+                                      pair=wall_fluid_temperature, sums=2, finish=mirror_temperature,
+                                      writes=("T",)))
+        return terms
 
-    def rates(self, sim):
-        P, nb = sim.particles, sim.nbrs
-        diffusion_rate(nb.offsets, nb.idx, nb.r, nb.f, P["m"], P["rho"], P["phase"], P["T"],
-                       self.kappa, False, self.cp, P["mobile"], P["T_couples"], 1.0, self.mean,
-                       self.config.eta * sim.h ** 2, P.rate("T"))
+    def pair_args(self, sim):
+        return {"kappa": self.kappa, "cp": self.cp, "mean": self.mean,
+                "eta2": self.config.eta * sim.h ** 2}
 
     def dt_limit(self, sim):
         return 0.1 * sim.h ** 2 / self.alpha_max if self.alpha_max > 0 else None

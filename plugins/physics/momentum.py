@@ -7,8 +7,11 @@ P_ab is (p_a + p_b)/(rho_a rho_b) in the seed's form, p_a/rho_a^2 + p_b/rho_b^2 
 Monaghan's, and in the tensile-instability-control form (Sun et al. 2018) the seed's form
 where p_a >= 0 and (p_b - p_a)/(rho_a rho_b) where p_a < 0. The viscous term is Morris et
 al. (1997). Pi_ab = -alpha c_ab h u_ab.r_ab / (rho_ab (r^2 + eta)) on approach (Monaghan 1992).
-Fixed particles present the velocity in the field `u_bc` (if a wall plugin provides it) to
-the viscous term, so walls can be no-slip.
+
+Walls are not a phase: a wall particle presents the mirrored velocity `u_bc`, the mass
+rho_0,a V_w and the density rho_w,a of a's own phase at the wall pressure (fields of the walls
+plugin), and the viscous coefficient is a's own (2 mu_a in Morris' form, mu_a in Hu & Adams'),
+so a wall's label cannot change the physics.
 
 The multiphase form (Hu & Adams, JCP 213, 2006), the default where the scene has two fluid
 phases, sums volumes instead of densities, so a density jump of 1000 is not smoothed:
@@ -36,7 +39,8 @@ import numpy as np
 from numba import njit, prange
 from pydantic import Field as F
 
-from sphkit.api import Field, PhaseProperty, Physics, PluginConfig, hookimpl
+from sphkit.api import Field, PairTerm, PhaseProperty, Physics, PluginConfig, hookimpl
+from sphkit.operators import component, dot_diff, dot_r
 
 FORMS = {"seed": 0, "monaghan": 1, "tic": 2, "hu_adams": 3}
 
@@ -55,79 +59,101 @@ class MomentumConfig(PluginConfig):
                            "to the wall particle; extrapolated, the wall's Adami pressure (mixes the phases at a contact line)")
 
 
-@njit(parallel=True, cache=True)
-def momentum_rates(offsets, idx, rij, r, f, u, u_visc, m, rho, p, phase, mobile, mu, c, g,
-                   form, alpha, h, eta2, p_int, wall_own, du):
-    n, dim = u.shape
-    for a in prange(n):
-        if not mobile[a]:
-            continue
-        ka = phase[a]
-        ax = 0.0
-        ay = 0.0
-        az = 0.0
-        for k in range(offsets[a], offsets[a + 1]):
-            fk = f[k]
-            if fk == 0.0:
-                continue
-            b = idx[k]
-            kb = phase[b]
-            rr = rho[a] * rho[b]
-            if form == 1:
-                pab = p[a] / (rho[a] * rho[a]) + p[b] / (rho[b] * rho[b])
-            elif form == 2 and p[a] < 0.0:
-                pab = (p[b] - p[a]) / rr
-            else:
-                pab = (p[a] + p[b]) / rr
-            r2 = r[k] * r[k]
-            va = 0.0  # assigned on every path: numba's parfor miscompiles it otherwise
-            vb = 0.0
-            gr = 0.0
-            if form == 3:  # Hu & Adams: inter-particle pressure and viscosity, volume weights
-                va = m[a] / rho[a]
-                vb = m[b] / rho[b]
-                if mobile[b]:
-                    pab = (rho[b] * p[a] + rho[a] * p[b]) / (rho[a] + rho[b])
-                    if kb != ka:
-                        pab += p_int
-                elif wall_own:  # p_w = p_a + rho_a g.(x_w - x_a), x_w - x_a = -r_ab
-                    gr += g[0] * rij[k, 0]
-                    if dim > 1:
-                        gr += g[1] * rij[k, 1]
-                    if dim > 2:
-                        gr += g[2] * rij[k, 2]
-                    pab = max(p[a] - 0.5 * rho[a] * gr, 0.0)
-                else:
-                    pab = 0.5 * (p[a] + p[b])
-                pab *= (va * va + vb * vb) / (m[a] * m[b])  # so that fp = -m_b * pab * F below
-            rx = rij[k, 0]
-            ry = rij[k, 1] if dim > 1 else 0.0
-            rz = rij[k, 2] if dim > 2 else 0.0
-            vx = u[a, 0] - u[b, 0]
-            vy = u[a, 1] - u[b, 1] if dim > 1 else 0.0
-            vz = u[a, 2] - u[b, 2] if dim > 2 else 0.0
-            udotr = vx * rx + vy * ry + vz * rz
-            pi_ab = 0.0
-            if alpha > 0.0 and udotr < 0.0:
-                mu_ab = h * udotr / (r2 + eta2)
-                pi_ab = -alpha * 0.5 * (c[ka] + c[kb]) * mu_ab / (0.5 * (rho[a] + rho[b]))
-            if form == 3:
-                mab = mu[ka] + mu[kb]
-                eta_ab = 2.0 * mu[ka] * mu[kb] / mab if mab > 0.0 else 0.0
-                visc = (va * va + vb * vb) / m[a] * eta_ab * fk
-            else:
-                visc = m[b] * (mu[ka] + mu[kb]) * fk * r2 / (rr * (r2 + eta2))
-            fp = -m[b] * (pab + pi_ab) * fk
-            ax += fp * rx + visc * (u[a, 0] - u_visc[b, 0])
-            if dim > 1:
-                ay += fp * ry + visc * (u[a, 1] - u_visc[b, 1])
-            if dim > 2:
-                az += fp * rz + visc * (u[a, 2] - u_visc[b, 2])
-        du[a, 0] += g[0] + ax
-        if dim > 1:
-            du[a, 1] += g[1] + ay
-        if dim > 2:
-            du[a, 2] += g[2] + az
+@njit(inline="always")
+def artificial_viscosity(udotr, r, alpha, h, eta2, c_ab, rho_ab):
+    """Monaghan's Pi_ab on approach (u_ab . r_ab < 0), else 0."""
+    if alpha > 0.0 and udotr < 0.0:
+        return -alpha * c_ab * (h * udotr / (r * r + eta2)) / rho_ab
+    return 0.0
+
+
+@njit(inline="always")
+def accelerations(fp, visc, a, b, rx, ry, rz, dim, u, ub):
+    """fp r_ab + visc (u_a - u_b): the x, y, z parts of one pair's acceleration."""
+    return (fp * rx + visc * (u[a, 0] - ub[b, 0]),
+            fp * ry + visc * (component(u, a, 1, dim) - component(ub, b, 1, dim)),
+            fp * rz + visc * (component(u, a, 2, dim) - component(ub, b, 2, dim)))
+
+
+@njit(inline="always")
+def single_phase_pressure(form, pa, pb, rho_a, rho_b):
+    """P_ab: the seed's (p_a + p_b)/(rho_a rho_b), Monaghan's, or tensile-instability control."""
+    if form == 1:
+        return pa / (rho_a * rho_a) + pb / (rho_b * rho_b)
+    if form == 2 and pa < 0.0:
+        return (pb - pa) / (rho_a * rho_b)
+    return (pa + pb) / (rho_a * rho_b)
+
+
+@njit(inline="always")
+def single_phase(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, form, alpha, eta2):
+    ka, kb = phase[a], phase[b]
+    pab = single_phase_pressure(form, p[a], p[b], rho[a], rho[b])
+    udotr = dot_diff(u, a, b, rx, ry, rz, dim)
+    pi_ab = artificial_viscosity(udotr, r, alpha, h, eta2, 0.5 * (c[ka] + c[kb]), 0.5 * (rho[a] + rho[b]))
+    r2 = r * r
+    visc = m[b] * (mu[ka] + mu[kb]) * f * r2 / (rho[a] * rho[b] * (r2 + eta2))
+    return accelerations(-m[b] * (pab + pi_ab) * f, visc, a, b, rx, ry, rz, dim, u, u)
+
+
+@njit(inline="always")
+def single_phase_wall(a, b, r, f, rx, ry, rz, dim, h, u, u_bc, m, rho, p, phase, mu, c, rho0,
+                      V_wall, rho_wall, form, alpha, eta2):
+    """A wall particle with the fluid's own coefficients: mass rho_0,a V_w, density rho_w,a,
+    viscosity 2 mu_a against the mirrored velocity u_bc."""
+    ka = phase[a]
+    rho_w = rho_wall[b, ka]
+    m_w = rho0[ka] * V_wall[b]
+    pab = single_phase_pressure(form, p[a], p[b], rho[a], rho_w)
+    udotr = dot_diff(u, a, b, rx, ry, rz, dim)
+    pi_ab = artificial_viscosity(udotr, r, alpha, h, eta2, c[ka], 0.5 * (rho[a] + rho_w))
+    r2 = r * r
+    visc = m_w * (2.0 * mu[ka]) * f * r2 / (rho[a] * rho_w * (r2 + eta2))
+    return accelerations(-m_w * (pab + pi_ab) * f, visc, a, b, rx, ry, rz, dim, u, u_bc)
+
+
+@njit(inline="always")
+def hu_adams(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, alpha, eta2, p_int):
+    ka, kb = phase[a], phase[b]
+    va = m[a] / rho[a]
+    vb = m[b] / rho[b]
+    vv = va * va + vb * vb
+    pab = (rho[b] * p[a] + rho[a] * p[b]) / (rho[a] + rho[b])
+    if kb != ka:
+        pab += p_int
+    udotr = dot_diff(u, a, b, rx, ry, rz, dim)
+    pi_ab = artificial_viscosity(udotr, r, alpha, h, eta2, 0.5 * (c[ka] + c[kb]), 0.5 * (rho[a] + rho[b]))
+    mab = mu[ka] + mu[kb]
+    eta_ab = 2.0 * mu[ka] * mu[kb] / mab if mab > 0.0 else 0.0
+    fp = -(vv / m[a] * pab + m[b] * pi_ab) * f
+    return accelerations(fp, vv / m[a] * eta_ab * f, a, b, rx, ry, rz, dim, u, u)
+
+
+@njit(inline="always")
+def hu_adams_wall(a, b, r, f, rx, ry, rz, dim, h, u, u_bc, m, rho, p, phase, mu, c, rho0, g,
+                  V_wall, rho_wall, alpha, eta2, wall_own):
+    """A wall particle with the fluid's own coefficients: volume rho_0,a V_w / rho_w,a,
+    viscosity mu_a against the mirrored velocity; pressure a's own carried to the wall."""
+    ka = phase[a]
+    rho_w = rho_wall[b, ka]
+    m_w = rho0[ka] * V_wall[b]
+    va = m[a] / rho[a]
+    vb = m_w / rho_w
+    vv = va * va + vb * vb
+    if wall_own:  # p_w = p_a + rho_a g.(x_w - x_a), x_w - x_a = -r_ab; never pulls
+        pab = max(p[a] - 0.5 * rho[a] * dot_r(g, rx, ry, rz, dim), 0.0)
+    else:
+        pab = 0.5 * (p[a] + p[b])
+    udotr = dot_diff(u, a, b, rx, ry, rz, dim)
+    pi_ab = artificial_viscosity(udotr, r, alpha, h, eta2, c[ka], 0.5 * (rho[a] + rho_w))
+    fp = -(vv / m[a] * pab + m_w * pi_ab) * f
+    return accelerations(fp, vv / m[a] * mu[ka] * f, a, b, rx, ry, rz, dim, u, u_bc)
+
+
+@njit(inline="always")
+def gravity(a, dim, g, rate_u):
+    for d in range(dim):
+        rate_u[a, d] += g[d]
 
 
 @njit(parallel=True, cache=True)
@@ -147,6 +173,7 @@ class Momentum(Physics):
     stage = "forces"
     summary = "pressure gradient, artificial and laminar viscosity, gravity"
     Config = MomentumConfig
+    requires = ("p_r",)
     phase_properties = {"mu": PhaseProperty(0.0, "dynamic viscosity mu [Pa s]", ge=0.0)}
 
     @classmethod
@@ -170,8 +197,7 @@ class Momentum(Physics):
         self.mu = np.nan_to_num(sim.phases["mu"])
         self.nu_max = self._nu_max(sim.scene.phases)
         self.form = FORMS[self.resolved_form(sim.scene)]
-        p_r = sim.phases["p_r"] if "p_r" in sim.phases else np.zeros(1)
-        self.p_interface = self.config.interface_repulsion * float(np.max(np.abs(p_r)))
+        self.p_interface = self.config.interface_repulsion * float(np.max(np.abs(sim.phases["p_r"])))
 
     def resolved_form(self, scene) -> str:
         form = self.config.pressure_form
@@ -186,14 +212,24 @@ class Momentum(Physics):
             note += f"; wall pressure: {self.config.wall_pressure}"
         return [note]
 
-    def rates(self, sim):
-        P, nb = sim.particles, sim.nbrs
-        u_visc = P["u_bc"] if "u_bc" in P else P["u"]
-        c = sim.phases["c"] if "c" in sim.phases else np.zeros(len(sim.phases.names))
-        momentum_rates(nb.offsets, nb.idx, nb.rij, nb.r, nb.f, P["u"], u_visc, P["m"],
-                       P["rho"], P["p"], P["phase"], P["mobile"], self.mu, c, sim.gravity,
-                       self.form, self.config.alpha, sim.h, self.config.eta * sim.h ** 2,
-                       self.p_interface, self.config.wall_pressure == "own", P.rate("u"))
+    def pair_terms(self, scene):
+        multiphase = self.resolved_form(scene) == "hu_adams"
+        common = ("alpha", "eta2", "mu")
+        terms = [PairTerm("pressure_viscosity", "fluid-fluid", into=("rate:u",),
+                          pair=hu_adams if multiphase else single_phase,
+                          args=common + (("p_int",) if multiphase else ("form",)))]
+        if scene.n_wall:
+            terms.append(PairTerm("wall", "fluid-wall", into=("rate:u",),
+                                  pair=hu_adams_wall if multiphase else single_phase_wall,
+                                  args=common + (("g", "wall_own") if multiphase else ("form",))))
+        terms.append(PairTerm("gravity", "fluid", finish=gravity, writes=("rate:u",), args=("g",)))
+        return terms
+
+    def pair_args(self, sim):
+        return {"alpha": self.config.alpha, "eta2": self.config.eta * sim.h ** 2, "form": self.form,
+                "mu": self.mu,
+                "p_int": self.p_interface, "g": sim.gravity,
+                "wall_own": self.config.wall_pressure == "own"}
 
     def dt_limit(self, sim):
         P = sim.particles

@@ -7,16 +7,18 @@ After each step a fluid particle moves by
 capped at `max_shift` dx, and its velocity is corrected to the new position to first order,
 u_a += (dr_a . grad) u_a. The R-term (R = 0.2, n = 4) is the anti-clumping correction of Lind
 et al. Particles whose kernel is truncated (a free surface: sum V_b W_ab < `surface_threshold`)
-are not shifted, so a free surface does not diffuse. It uses the pair list of the last
-evaluation (half a step old), which is accurate to O(dt) in the correction only.
+are not shifted, so a free surface does not diffuse. It runs after each step on the pair list
+updated to the end-of-step positions (until June 2026 it used the geometry of the step's
+midpoint evaluation).
 """
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 from pydantic import Field as F
 
-from sphkit.api import Physics, PluginConfig, hookimpl, w_and_f, w_self
+from sphkit.api import Field, PairTerm, Physics, PluginConfig, hookimpl, w_and_f, w_self
+from sphkit.operators import component
 
 
 class ShiftingConfig(PluginConfig):
@@ -28,66 +30,71 @@ class ShiftingConfig(PluginConfig):
     correct_velocity: bool = F(True, description="Taylor-correct u to the shifted position")
 
 
-@njit(parallel=True, cache=True)
-def compute_shift(offsets, idx, rij, w, f, m, rho, phase, mobile, u, scale, R, w_dx, w0,
-                  max_shift, threshold, correct, dr, du):
-    n, dim = u.shape
-    for a in prange(n):
-        for d in range(dim):
-            dr[a, d] = 0.0
-            du[a, d] = 0.0
-        if not mobile[a]:
-            continue
-        conc = w0 * m[a] / rho[a]
-        gx = 0.0
-        gy = 0.0
-        gz = 0.0
-        for k in range(offsets[a], offsets[a + 1]):
-            if f[k] == 0.0:
-                continue
-            b = idx[k]
-            vb = m[b] / rho[b]
-            conc += vb * w[k]
-            if mobile[b] and phase[b] != phase[a]:
-                continue
-            q = w[k] / w_dx
-            fac = vb * (1.0 + R * q * q * q * q) * f[k]
-            gx += fac * rij[k, 0]
-            if dim > 1:
-                gy += fac * rij[k, 1]
-            if dim > 2:
-                gz += fac * rij[k, 2]
-        if conc < threshold:
-            continue
-        s = 0.0
-        for d in range(dim):
-            dr[a, d] = -scale * (gx if d == 0 else (gy if d == 1 else gz))
-            s += dr[a, d] * dr[a, d]
-        s = np.sqrt(s)
-        if s > max_shift:
-            for d in range(dim):
-                dr[a, d] *= max_shift / s
-        if correct:
-            for k in range(offsets[a], offsets[a + 1]):
-                b = idx[k]
-                if not mobile[b]:
-                    continue
-                vb = m[b] / rho[b]
-                proj = 0.0
-                for d in range(dim):
-                    proj += dr[a, d] * rij[k, d]
-                proj *= vb * f[k]  # (dr . grad_a W_ab) V_b
-                for d in range(dim):
-                    du[a, d] += (u[b, d] - u[a, d]) * proj
+@njit(inline="always")
+def _shift_sums(vb, w, f, rx, ry, rz, R, w_dx, gradient):
+    q = w / w_dx
+    fac = vb * (1.0 + R * q * q * q * q) * f if gradient else 0.0
+    return vb * w, fac * rx, fac * ry, fac * rz
 
 
-@njit(parallel=True, cache=True)
-def apply_shift(x, u, dr, du):
-    n, dim = x.shape
-    for a in prange(n):
+@njit(inline="always")
+def concentration(a, b, w, f, rx, ry, rz, m, rho, phase, R, w_dx):
+    """Kernel sum and the anti-clumping gradient over fluid of a's phase."""
+    return _shift_sums(m[b] / rho[b], w, f, rx, ry, rz, R, w_dx, phase[b] == phase[a])
+
+
+@njit(inline="always")
+def concentration_walls(a, b, w, f, rx, ry, rz, m, rho, phase, mobile, rho0, V_wall, rho_wall,
+                        R, w_dx):
+    """As concentration, with walls counted at the volume they present to a."""
+    if mobile[b]:
+        return _shift_sums(m[b] / rho[b], w, f, rx, ry, rz, R, w_dx, phase[b] == phase[a])
+    ka = phase[a]
+    return _shift_sums(rho0[ka] * V_wall[b] / rho_wall[b, ka], w, f, rx, ry, rz, R, w_dx, True)
+
+
+@njit(inline="always")
+def shift_vector(a, acc, dim, m, rho, shift_dr, shift_du, scale, w0, max_shift, threshold):
+    """dr = -scale grad C, capped; none where the kernel is truncated (a free surface)."""
+    for d in range(dim):
+        shift_dr[a, d] = 0.0
+        shift_du[a, d] = 0.0
+    if w0 * m[a] / rho[a] + acc[0] < threshold:
+        return
+    s = 0.0
+    for d in range(dim):
+        shift_dr[a, d] = -scale * acc[1 + d]
+        s += shift_dr[a, d] * shift_dr[a, d]
+    s = np.sqrt(s)
+    if s > max_shift:
         for d in range(dim):
-            x[a, d] += dr[a, d]
-            u[a, d] += du[a, d]
+            shift_dr[a, d] *= max_shift / s
+
+
+@njit(inline="always")
+def velocity_gradient_along_shift(a, b, f, rx, ry, rz, dim, m, rho, u, shift_dr):
+    """(dr_a . grad) u_a, the first-order velocity correction to the shifted position."""
+    proj = shift_dr[a, 0] * rx
+    if dim > 1:
+        proj += shift_dr[a, 1] * ry
+    if dim > 2:
+        proj += shift_dr[a, 2] * rz
+    proj *= m[b] / rho[b] * f
+    return ((u[b, 0] - u[a, 0]) * proj, (component(u, b, 1, dim) - component(u, a, 1, dim)) * proj,
+            (component(u, b, 2, dim) - component(u, a, 2, dim)) * proj)
+
+
+@njit(inline="always")
+def store_correction(a, acc, dim, shift_du):
+    for d in range(dim):
+        shift_du[a, d] = acc[d]
+
+
+@njit(inline="always")
+def apply_shift(a, dim, x, u, shift_dr, shift_du):
+    for d in range(dim):
+        x[a, d] += shift_dr[a, d]
+        u[a, d] += shift_du[a, d]
 
 
 class Shifting(Physics):
@@ -95,27 +102,36 @@ class Shifting(Physics):
     stage = "regularize"
     summary = "particle shifting with velocity correction (numerical regularisation)"
     Config = ShiftingConfig
+    requires = ("c",)
 
+    def fields(self, scene):
+        return [Field("shift_dr", components="dim", doc="shift of the last step [m]"),
+                Field("shift_du", components="dim", doc="velocity correction of the last step [m/s]")]
 
     def setup(self, sim):
-        n, dim = sim.particles["x"].shape
-        self.dr = np.zeros((n, dim))
-        self.du = np.zeros((n, dim))
         self.w_dx = w_and_f(sim.dx, sim.kernel, sim.dim, sim.h)[0]
         self.w0 = w_self(sim.kernel, sim.dim, sim.h)
 
-    def after_step(self, sim):
-        P, nb, cfg = sim.particles, sim.nbrs, self.config
-        if self.dr.shape != P["x"].shape:
-            self.dr = np.zeros_like(P["x"])
-            self.du = np.zeros_like(P["x"])
+    def pair_terms(self, scene):
+        walls = scene.n_wall > 0
+        cfg = self.config
+        terms = [PairTerm("shift", "fluid-any" if walls else "fluid-fluid", hook="after_step",
+                          pair=concentration_walls if walls else concentration, sums=4,
+                          finish=shift_vector, writes=("shift_dr", "shift_du"),
+                          args=("R", "w_dx", "scale", "w0", "max_shift", "threshold"))]
+        if cfg.correct_velocity:
+            terms.append(PairTerm("velocity_correction", "fluid-fluid", hook="after_step",
+                                  pair=velocity_gradient_along_shift, sums=3, finish=store_correction,
+                                  writes=("shift_du",)))
+        terms.append(PairTerm("apply", "fluid", hook="after_step", finish=apply_shift,
+                              writes=("x", "u")))
+        return terms
+
+    def pair_args(self, sim):
+        cfg = self.config
         mach = sim.max_speed / float(np.max(sim.phases["c"]))
-        scale = cfg.coefficient * sim.h ** 2 * mach
-        compute_shift(nb.offsets, nb.idx, nb.rij, nb.w, nb.f, P["m"], P["rho"], P["phase"],
-                      P["mobile"], P["u"], scale, cfg.anti_clump, self.w_dx, self.w0,
-                      cfg.max_shift * sim.dx, cfg.surface_threshold, cfg.correct_velocity,
-                      self.dr, self.du)
-        apply_shift(P["x"], P["u"], self.dr, self.du)
+        return {"R": cfg.anti_clump, "w_dx": self.w_dx, "scale": cfg.coefficient * sim.h ** 2 * mach,
+                "w0": self.w0, "max_shift": cfg.max_shift * sim.dx, "threshold": cfg.surface_threshold}
 
 
 @hookimpl

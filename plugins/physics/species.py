@@ -6,15 +6,30 @@ Y is the vapour mass fraction. It evolves in phases with a vapour diffusivity (`
 the gas); particles of a phase without one (the liquid) hold their Y, which the phase-change
 physics sets to the saturation value Y_s(T) at the interface: a gas-liquid pair then uses
 2 rho_g D_g (a Dirichlet interface value, as in the seed's evaporation flux). Walls are
-impermeable to vapour: they take no part in the sums. dt limit 0.1 h^2 / D_max.
+impermeable to vapour: the term runs over fluid pairs only. dt limit 0.1 h^2 / D_max.
 """
 from __future__ import annotations
 
 import numpy as np
 from pydantic import Field as F
 
-from sphkit.api import Field, PhaseProperty, Physics, PluginConfig, hookimpl
-from sphkit.operators import ARITHMETIC, diffusion_rate
+from numba import njit
+
+from sphkit.api import Field, PairTerm, PhaseProperty, Physics, PluginConfig, hookimpl
+from sphkit.operators import diffusion_flux
+
+
+@njit(inline="always")
+def vapour_diffusion(a, b, r, f, m, rho, phase, Y, D, eta2):
+    """rho D of a and b summed (the seed's form); a phase without D (the liquid) holds its Y,
+    coupled with 2 rho_a D_a (a Dirichlet value at the interface)."""
+    da = D[phase[a]]
+    if da == 0.0:
+        return 0.0
+    ka = da * rho[a]
+    kb = D[phase[b]] * rho[b]
+    kab = 2.0 * ka if kb == 0.0 else ka + kb
+    return diffusion_flux(m[b] / rho[b], rho[a], kab, f, r, eta2, Y[a] - Y[b])
 
 
 class SpeciesConfig(PluginConfig):
@@ -41,9 +56,7 @@ class Species(Physics):
         return False, "no vapour and no evaporating liquid in the scene"
 
     def fields(self, scene):
-        return [Field("Y", integrated=True, doc="vapour mass fraction [-]"),
-                Field("Y_couples", dtype="int8", default=1,
-                      doc="1: takes part in vapour diffusion; 0: impermeable wall particle")]
+        return [Field("Y", integrated=True, doc="vapour mass fraction [-]")]
 
     def _diffusivity(self, phases) -> np.ndarray:
         return np.array([phases[p].get("D_vapour") or 0.0 for p in phases])
@@ -57,15 +70,14 @@ class Species(Physics):
         self.D = self._diffusivity(sim.scene.phases)
         if not np.any(self.D[[sim.phases.names.index(p) for p in sim.scene.fluid_phases]] > 0):
             raise ValueError("species: no fluid phase has D_vapour; set phases.<gas>.D_vapour")
-        P["Y_couples"][:] = np.where(P["mobile"] == 0, 0, 1)
-        self.ones = np.ones_like(self.D)
         self.D_max = float(self.D.max())
 
-    def rates(self, sim):
-        P, nb = sim.particles, sim.nbrs
-        diffusion_rate(nb.offsets, nb.idx, nb.r, nb.f, P["m"], P["rho"], P["phase"], P["Y"],
-                       self.D, True, self.ones, P["mobile"], P["Y_couples"], 2.0, ARITHMETIC,
-                       self.config.eta * sim.h ** 2, P.rate("Y"))
+    def pair_terms(self, scene):
+        return [PairTerm("diffusion", "fluid-fluid", pair=vapour_diffusion, into=("rate:Y",),
+                         args=("D", "eta2"))]
+
+    def pair_args(self, sim):
+        return {"D": self.D, "eta2": self.config.eta * sim.h ** 2}
 
     def dt_limit(self, sim):
         return 0.1 * sim.h ** 2 / self.D_max

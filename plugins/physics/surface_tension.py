@@ -20,10 +20,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 from pydantic import Field as F
 
-from sphkit.api import PhaseProperty, Physics, PluginConfig, hookimpl
+from sphkit.api import Field, PairTerm, PhaseProperty, Physics, PluginConfig, hookimpl
 
 
 class SurfaceTensionConfig(PluginConfig):
@@ -35,137 +35,143 @@ class SurfaceTensionConfig(PluginConfig):
                        description="heavy: the force acts on the liquid side; symmetric: plain CSF")
 
 
-@njit(parallel=True, cache=True)
-def interface_normals(offsets, idx, rij, f, m, rho, colour, phase, mobile, heavy, thr,
-                      cos_t, sin_t, wetting, nrm, unit, valid, grad_w, wall):
-    n = m.shape[0]
-    dim = nrm.shape[1]
-    for a in prange(n):
-        valid[a] = 0
-        for d in range(dim):
-            nrm[a, d] = 0.0
-            unit[a, d] = 0.0
-            grad_w[a, d] = 0.0
-        if not mobile[a]:
-            continue
-        ca = colour[phase[a]]
-        for d in range(dim):
-            wall[a, d] = 0.0
-        has_wall = False
-        for k in range(offsets[a], offsets[a + 1]):
-            fk = f[k]
-            if fk == 0.0:
-                continue
-            b = idx[k]
-            vb = m[b] / rho[b]
-            if not mobile[b]:
-                has_wall = True
-                for d in range(dim):
-                    wall[a, d] += vb * fk * rij[k, d]  # points toward the wall
-                continue
-            dc = colour[phase[b]] - ca
-            if dc == 0.0:
-                continue
-            wgt = 2.0 * rho[a] / (rho[a] + rho[b]) if heavy else 1.0
-            for d in range(dim):
-                nrm[a, d] += vb * dc * fk * rij[k, d]
-                grad_w[a, d] += wgt * vb * dc * fk * rij[k, d]
-        s = 0.0
-        for d in range(dim):
-            s += nrm[a, d] * nrm[a, d]
-        s = math.sqrt(s)
-        if s <= thr:
-            continue
-        valid[a] = 1
-        for d in range(dim):
-            unit[a, d] = nrm[a, d] / s
-        if wetting and has_wall:
-            sw = 0.0
-            for d in range(dim):
-                sw += wall[a, d] * wall[a, d]
-            if sw > 0.0:
-                sw = math.sqrt(sw)
-                dot = 0.0
-                for d in range(dim):
-                    wall[a, d] = -wall[a, d] / sw  # wall normal into the fluid
-                    dot += unit[a, d] * wall[a, d]
-                st = 0.0
-                for d in range(dim):
-                    t = unit[a, d] - dot * wall[a, d]  # tangent toward the liquid
-                    st += t * t
-                if st > 1e-24:
-                    st = math.sqrt(st)
-                    for d in range(dim):
-                        unit[a, d] = (unit[a, d] - dot * wall[a, d]) / st * sin_t - wall[a, d] * cos_t
+@njit(inline="always")
+def _colour_sums(a, b, f, rx, ry, rz, m, rho, colour, phase, heavy):
+    """V_b (c_b - c_a) grad W and its heavy-phase weighted twin, for fluid b."""
+    dc = colour[phase[b]] - colour[phase[a]]
+    if dc == 0.0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    vb = m[b] / rho[b]
+    wgt = 2.0 * rho[a] / (rho[a] + rho[b]) if heavy else 1.0
+    s = vb * dc * f
+    return s * rx, s * ry, s * rz, wgt * s * rx, wgt * s * ry, wgt * s * rz
 
 
-@njit(parallel=True, cache=True)
-def curvature_force(offsets, idx, rij, r, f, m, rho, mobile, valid, unit, grad_w, sigma,
-                    dim, kappa, du, g_all, m_all, inv_all):
-    """kappa = -div(n^) by a first-order-corrected divergence over the interface particles:
-    div = trace(G M^-1), G = sum V_b (n^_b - n^_a) (x) grad W, M = sum V_b (x_b - x_a) (x) grad W.
-    It is exact for a linear field whatever the neighbourhood, which matters here: the
-    interface particles form a thin band, where the plain or scalar-normalised divergence
-    overestimates the curvature (measured by up to 40 %)."""
-    n = m.shape[0]
-    for a in prange(n):
-        kappa[a] = 0.0
-        if not (mobile[a] and valid[a]):
-            continue
-        g = g_all[a]  # per-particle scratch: no allocation inside the loop
-        mm = m_all[a]
-        g[:, :] = 0.0
-        mm[:, :] = 0.0
-        for k in range(offsets[a], offsets[a + 1]):
-            fk = f[k]
-            if fk == 0.0:
-                continue
-            b = idx[k]
-            if not (mobile[b] and valid[b]):
-                continue
-            vb = m[b] / rho[b] * fk
-            for i in range(dim):
-                for j in range(dim):
-                    g[i, j] += vb * (unit[b, i] - unit[a, i]) * rij[k, j]
-                    mm[i, j] -= vb * rij[k, i] * rij[k, j]
-        div = 0.0  # assigned before the branches: numba's parfor needs it so
-        det = 0.0
-        if dim == 1:
-            det = mm[0, 0]
-            if det == 0.0:
-                continue
-            div = g[0, 0] / det
-        elif dim == 2:
-            det = mm[0, 0] * mm[1, 1] - mm[0, 1] * mm[1, 0]
-            if abs(det) < 1e-12 * (mm[0, 0] * mm[1, 1] + 1e-300):
-                continue
-            i00, i01, i10, i11 = mm[1, 1] / det, -mm[0, 1] / det, -mm[1, 0] / det, mm[0, 0] / det
-            div = g[0, 0] * i00 + g[0, 1] * i10 + g[1, 0] * i01 + g[1, 1] * i11
-        else:
-            c00 = mm[1, 1] * mm[2, 2] - mm[1, 2] * mm[2, 1]
-            c01 = mm[1, 2] * mm[2, 0] - mm[1, 0] * mm[2, 2]
-            c02 = mm[1, 0] * mm[2, 1] - mm[1, 1] * mm[2, 0]
-            det = mm[0, 0] * c00 + mm[0, 1] * c01 + mm[0, 2] * c02
-            if abs(det) < 1e-300:
-                continue
-            inv = inv_all[a]
-            inv[0, 0] = c00 / det
-            inv[1, 0] = c01 / det
-            inv[2, 0] = c02 / det
-            inv[0, 1] = (mm[0, 2] * mm[2, 1] - mm[0, 1] * mm[2, 2]) / det
-            inv[1, 1] = (mm[0, 0] * mm[2, 2] - mm[0, 2] * mm[2, 0]) / det
-            inv[2, 1] = (mm[0, 1] * mm[2, 0] - mm[0, 0] * mm[2, 1]) / det
-            inv[0, 2] = (mm[0, 1] * mm[1, 2] - mm[0, 2] * mm[1, 1]) / det
-            inv[1, 2] = (mm[0, 2] * mm[1, 0] - mm[0, 0] * mm[1, 2]) / det
-            inv[2, 2] = (mm[0, 0] * mm[1, 1] - mm[0, 1] * mm[1, 0]) / det
-            div = 0.0
-            for i in range(3):
-                for kk in range(3):
-                    div += g[i, kk] * inv[kk, i]
-        kap = -div
-        kappa[a] = kap
+@njit(inline="always")
+def colour_gradient(a, b, f, rx, ry, rz, m, rho, colour, phase, heavy):
+    n0, n1, n2, g0, g1, g2 = _colour_sums(a, b, f, rx, ry, rz, m, rho, colour, phase, heavy)
+    return n0, n1, n2, g0, g1, g2, 0.0, 0.0, 0.0, 0.0
+
+
+@njit(inline="always")
+def colour_gradient_walls(a, b, f, rx, ry, rz, m, rho, colour, phase, mobile, heavy, rho0,
+                          V_wall, rho_wall):
+    """As colour_gradient, plus sum V_w grad W toward the walls (the wall normal)."""
+    if mobile[b]:
+        n0, n1, n2, g0, g1, g2 = _colour_sums(a, b, f, rx, ry, rz, m, rho, colour, phase, heavy)
+        return n0, n1, n2, g0, g1, g2, 0.0, 0.0, 0.0, 0.0
+    ka = phase[a]
+    s = rho0[ka] * V_wall[b] / rho_wall[b, ka] * f
+    return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, s * rx, s * ry, s * rz, 1.0
+
+
+@njit(inline="always")
+def interface_normal(a, acc, dim, st_unit, st_grad, st_valid, thr, cos_t, sin_t, wetting):
+    """Unit normal where |n| > thr; next to a wall turned to the contact angle."""
+    s = 0.0
+    for d in range(dim):
+        st_grad[a, d] = acc[3 + d]
+        st_unit[a, d] = 0.0
+        s += acc[d] * acc[d]
+    s = math.sqrt(s)
+    st_valid[a] = 0
+    if s <= thr:
+        return
+    st_valid[a] = 1
+    for d in range(dim):
+        st_unit[a, d] = acc[d] / s
+    if wetting and acc[9] > 0.0:
+        sw = 0.0
         for d in range(dim):
-            du[a, d] += sigma * kap * grad_w[a, d] / rho[a]
+            sw += acc[6 + d] * acc[6 + d]
+        if sw > 0.0:
+            sw = math.sqrt(sw)
+            nw0 = -acc[6] / sw  # wall normal into the fluid
+            nw1 = -acc[7] / sw if dim > 1 else 0.0
+            nw2 = -acc[8] / sw if dim > 2 else 0.0
+            dot = st_unit[a, 0] * nw0
+            if dim > 1:
+                dot += st_unit[a, 1] * nw1
+            if dim > 2:
+                dot += st_unit[a, 2] * nw2
+            t0 = st_unit[a, 0] - dot * nw0  # tangent toward the liquid
+            t1 = (st_unit[a, 1] - dot * nw1) if dim > 1 else 0.0
+            t2 = (st_unit[a, 2] - dot * nw2) if dim > 2 else 0.0
+            st = t0 * t0 + t1 * t1 + t2 * t2
+            if st > 1e-24:
+                st = math.sqrt(st)
+                st_unit[a, 0] = t0 / st * sin_t - nw0 * cos_t
+                if dim > 1:
+                    st_unit[a, 1] = t1 / st * sin_t - nw1 * cos_t
+                if dim > 2:
+                    st_unit[a, 2] = t2 / st * sin_t - nw2 * cos_t
+
+
+@njit(inline="always")
+def divergence_sums(a, b, f, rx, ry, rz, dim, m, rho, st_unit, st_valid):
+    """G = sum V_b (n_b - n_a) (x) grad W and M = -sum V_b r_ab (x) grad W over interface pairs
+    (row-major 3 x 3 each)."""
+    if not (st_valid[a] and st_valid[b]):
+        return (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+                0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    vb = m[b] / rho[b] * f
+    d0 = st_unit[b, 0] - st_unit[a, 0]
+    d1 = (st_unit[b, 1] - st_unit[a, 1]) if dim > 1 else 0.0
+    d2 = (st_unit[b, 2] - st_unit[a, 2]) if dim > 2 else 0.0
+    return (vb * d0 * rx, vb * d0 * ry, vb * d0 * rz,
+            vb * d1 * rx, vb * d1 * ry, vb * d1 * rz,
+            vb * d2 * rx, vb * d2 * ry, vb * d2 * rz,
+            -vb * rx * rx, -vb * rx * ry, -vb * rx * rz,
+            -vb * ry * rx, -vb * ry * ry, -vb * ry * rz,
+            -vb * rz * rx, -vb * rz * ry, -vb * rz * rz)
+
+
+@njit(inline="always")
+def curvature_force(a, acc, dim, rho, st_valid, st_grad, st_kappa, rate_u, sigma):
+    """kappa = -div(n^) = -trace(G M^-1), the first-order-corrected divergence: exact for a
+    linear field whatever the neighbourhood, which matters in the thin band of interface
+    particles where the plain or scalar-normalised divergence overestimates the curvature
+    (measured by up to 40 %). Adds sigma kappa grad_w / rho to the acceleration."""
+    st_kappa[a] = 0.0
+    if not st_valid[a]:
+        return
+    div = 0.0
+    if dim == 1:
+        if acc[9] == 0.0:
+            return
+        div = acc[0] / acc[9]
+    elif dim == 2:
+        m00, m01, m10, m11 = acc[9], acc[10], acc[12], acc[13]
+        det = m00 * m11 - m01 * m10
+        if abs(det) < 1e-12 * (m00 * m11 + 1e-300):
+            return
+        i00, i01, i10, i11 = m11 / det, -m01 / det, -m10 / det, m00 / det
+        div = acc[0] * i00 + acc[1] * i10 + acc[3] * i01 + acc[4] * i11
+    else:
+        m00, m01, m02 = acc[9], acc[10], acc[11]
+        m10, m11, m12 = acc[12], acc[13], acc[14]
+        m20, m21, m22 = acc[15], acc[16], acc[17]
+        c00 = m11 * m22 - m12 * m21
+        c01 = m12 * m20 - m10 * m22
+        c02 = m10 * m21 - m11 * m20
+        det = m00 * c00 + m01 * c01 + m02 * c02
+        if abs(det) < 1e-300:
+            return
+        # inverse, row-major: inv[i][j]
+        v00, v10, v20 = c00 / det, c01 / det, c02 / det
+        v01 = (m02 * m21 - m01 * m22) / det
+        v11 = (m00 * m22 - m02 * m20) / det
+        v21 = (m01 * m20 - m00 * m21) / det
+        v02 = (m01 * m12 - m02 * m11) / det
+        v12 = (m02 * m10 - m00 * m12) / det
+        v22 = (m00 * m11 - m01 * m10) / det
+        div = (acc[0] * v00 + acc[1] * v10 + acc[2] * v20
+               + acc[3] * v01 + acc[4] * v11 + acc[5] * v21
+               + acc[6] * v02 + acc[7] * v12 + acc[8] * v22)
+    kap = -div
+    st_kappa[a] = kap
+    for d in range(dim):
+        rate_u[a, d] += sigma * kap * st_grad[a, d] / rho[a]
 
 
 class SurfaceTension(Physics):
@@ -194,36 +200,32 @@ class SurfaceTension(Physics):
         rho = np.mean([scene.phases[p]["rho0"] for p in scene.fluid_phases])
         return 0.25 * math.sqrt(rho * scene.h ** 3 / (2 * math.pi * sigma))
 
+    def fields(self, scene):
+        return [Field("st_unit", components="dim", doc="unit interface normal, into the liquid"),
+                Field("st_grad", components="dim", doc="colour gradient weighted toward the heavy phase [1/m]"),
+                Field("st_valid", dtype="int8", doc="1: on the interface (|n| h > normal_threshold)"),
+                Field("st_kappa", doc="interface curvature [1/m]")]
+
     def setup(self, sim):
         self.sigma, self.colour = self._sigma(sim.scene.phases)
         self.dt = self.dt_estimate(sim.scene)
         theta = math.radians(self.config.contact_angle or 90.0)
         self.cos_t, self.sin_t = math.cos(theta), math.sin(theta)
-        self._alloc(sim.particles.n, sim.dim)
 
-    def _alloc(self, n, dim):
-        self.nrm = np.zeros((n, dim))
-        self.unit = np.zeros((n, dim))
-        self.grad_w = np.zeros((n, dim))
-        self.valid = np.zeros(n, dtype=np.int8)
-        self.kappa = np.zeros(n)
-        self.wall = np.zeros((n, dim))
-        self.g_all = np.zeros((n, 3, 3))
-        self.m_all = np.zeros((n, 3, 3))
-        self.inv_all = np.zeros((n, 3, 3))
+    def pair_terms(self, scene):
+        wetting = scene.n_wall > 0
+        normals = PairTerm("normals", "fluid-any" if wetting else "fluid-fluid",
+                           pair=colour_gradient_walls if wetting else colour_gradient, sums=10,
+                           finish=interface_normal, writes=("st_unit", "st_grad", "st_valid"),
+                           args=("colour", "heavy", "thr", "cos_t", "sin_t", "wetting"))
+        curvature = PairTerm("curvature", "fluid-fluid", pair=divergence_sums, sums=18,
+                             finish=curvature_force, writes=("st_kappa", "rate:u"), args=("sigma",))
+        return [normals, curvature]
 
-    def rates(self, sim):
-        P, nb = sim.particles, sim.nbrs
-        if self.kappa.size != P.n:
-            self._alloc(P.n, sim.dim)
-        interface_normals(nb.offsets, nb.idx, nb.rij, nb.f, P["m"], P["rho"], self.colour,
-                          P["phase"], P["mobile"], self.config.weighting == "heavy",
-                          self.config.normal_threshold / sim.h, self.cos_t, self.sin_t,
-                          self.config.contact_angle is not None, self.nrm, self.unit,
-                          self.valid, self.grad_w, self.wall)
-        curvature_force(nb.offsets, nb.idx, nb.rij, nb.r, nb.f, P["m"], P["rho"], P["mobile"],
-                        self.valid, self.unit, self.grad_w, self.sigma, sim.dim, self.kappa,
-                        P.rate("u"), self.g_all, self.m_all, self.inv_all)
+    def pair_args(self, sim):
+        return {"colour": self.colour, "heavy": self.config.weighting == "heavy",
+                "thr": self.config.normal_threshold / sim.h, "cos_t": self.cos_t, "sin_t": self.sin_t,
+                "wetting": self.config.contact_angle is not None, "sigma": self.sigma}
 
     def dt_limit(self, sim):
         return self.dt

@@ -2,73 +2,61 @@
 
 Before every rate evaluation each wall particle w takes its values from the fluid around it:
 
-    p_w = (sum_f p_f W_wf + (g - a_w) . sum_f rho_f r_wf W_wf) / sum_f W_wf
-    rho_w = rho_0 + (p_w - p_r)/c^2
+    p_w = (sum_f p_f W_wf + g . sum_f rho_f r_wf W_wf) / sum_f W_wf     (not below p_floor)
     u_bc_w = 2 u_w - sum_f u_f W_wf / sum_f W_wf     (no-slip; free-slip: the fluid average)
 
-The fluid then feels the wall through the ordinary continuity and momentum terms: the wall's
-pressure stops penetration, its mirrored velocity enforces no-slip in the viscous term.
+Walls are not a phase: what a wall particle presents to a fluid particle a depends only on
+a's phase k, never on the wall's label. The plugin provides, per wall particle,
+
+    V_wall        its geometric volume dx^d;
+    rho_wall[k]   rho_0,k + (p_w - p_r,k)/c_k^2, the density of phase k at the wall's pressure,
+
+so pair terms give the wall the mass rho_0,k V_wall and the volume rho_0,k V_wall/rho_wall[k]
+(the Adami density, computed with the fluid's own equation of state). p_floor is the lowest
+background pressure of the fluid phases (`clamp_pressure`). The fluid then feels the wall
+through the wall terms of continuity and momentum: the wall's pressure stops penetration,
+its mirrored velocity enforces no-slip in the viscous term.
 """
 from __future__ import annotations
 
-from numba import njit, prange
+import numpy as np
+from numba import njit
 from pydantic import Field as F
 
-from sphkit.api import Field, Physics, PluginConfig, hookimpl
+from sphkit.api import Field, PairTerm, Physics, PluginConfig, hookimpl
+from sphkit.operators import component, dot_r
 
 
 class WallsConfig(PluginConfig):
     no_slip: bool = F(True, description="no-slip (true) or free-slip (false) walls")
-    clamp_pressure: bool = F(True, description="wall pressure never below the background pressure "
+    clamp_pressure: bool = F(True, description="wall pressure never below the lowest background pressure "
                                                 "(keeps fluid from sticking to walls at a free surface)")
 
 
-@njit(parallel=True, cache=True)
-def extrapolate_to_walls(offsets, idx, rij, w, u, rho, p, phase, mobile, rho0, c, p_r, g,
-                         no_slip, clamp, u_bc):
-    n, dim = u.shape
-    for a in prange(n):
-        if mobile[a]:
-            for d in range(dim):
-                u_bc[a, d] = u[a, d]
-            continue
-        sw = 0.0
-        sp = 0.0
-        sgr = 0.0
-        sux = 0.0
-        suy = 0.0
-        suz = 0.0
-        for k in range(offsets[a], offsets[a + 1]):
-            b = idx[k]
-            wk = w[k]
-            if not mobile[b] or wk == 0.0:
-                continue
-            sw += wk
-            sp += p[b] * wk
-            gr = 0.0
-            for d in range(dim):
-                gr += g[d] * rij[k, d]
-            sux += u[b, 0] * wk
-            if dim > 1:
-                suy += u[b, 1] * wk
-            if dim > 2:
-                suz += u[b, 2] * wk
-            sgr += rho[b] * gr * wk
-        ka = phase[a]
+@njit(inline="always")
+def fluid_average(a, b, w, rx, ry, rz, dim, u, rho, p, g):
+    """Shepard sums over the fluid around wall particle a (r = x_w - x_f)."""
+    return (w, p[b] * w, rho[b] * dot_r(g, rx, ry, rz, dim) * w,
+            component(u, b, 0, dim) * w, component(u, b, 1, dim) * w, component(u, b, 2, dim) * w)
+
+
+@njit(inline="always")
+def wall_values(a, acc, dim, u, p, u_bc, rho_wall, rho0, c, p_r, p_floor, clamp, no_slip):
+    sw = acc[0]
+    pw = p_floor
+    if sw > 0.0:
+        pw = (acc[1] + acc[2]) / sw
+        if clamp and pw < p_floor:
+            pw = p_floor
+    p[a] = pw
+    for k in range(rho_wall.shape[1]):
+        rho_wall[a, k] = rho0[k] + (pw - p_r[k]) / (c[k] * c[k])
+    for d in range(dim):
         if sw > 0.0:
-            pw = (sp + sgr) / sw
-            if clamp and pw < p_r[ka]:
-                pw = p_r[ka]
-            p[a] = pw
-            rho[a] = rho0[ka] + (pw - p_r[ka]) / (c[ka] * c[ka])
-            for d in range(dim):
-                ubar = (sux if d == 0 else (suy if d == 1 else suz)) / sw
-                u_bc[a, d] = 2.0 * u[a, d] - ubar if no_slip else ubar
+            ubar = acc[3 + d] / sw
+            u_bc[a, d] = 2.0 * u[a, d] - ubar if no_slip else ubar
         else:
-            p[a] = p_r[ka]
-            rho[a] = rho0[ka]
-            for d in range(dim):
-                u_bc[a, d] = u[a, d]
+            u_bc[a, d] = u[a, d]
 
 
 class Walls(Physics):
@@ -84,15 +72,28 @@ class Walls(Physics):
         return False, "no wall bodies"
 
     def fields(self, scene):
-        return [Field("u_bc", components="dim", doc="velocity presented to the viscous term [m/s]"),
-                Field("p", doc="pressure [Pa]")]
+        return [Field("u_bc", components="dim", doc="wall velocity presented to the viscous term [m/s]"),
+                Field("p", doc="pressure [Pa]"),
+                Field("V_wall", doc="volume of a wall particle [m^d] (0 on fluid)"),
+                Field("rho_wall", components=len(scene.phases), keep_2d=True,
+                      doc="density of each phase at the wall particle's pressure [kg/m^3]")]
 
-    def prepare(self, sim):
-        P, nb = sim.particles, sim.nbrs
-        extrapolate_to_walls(nb.offsets, nb.idx, nb.rij, nb.w, P["u"], P["rho"], P["p"],
-                             P["phase"], P["mobile"], sim.phases["rho0"], sim.phases["c"],
-                             sim.phases["p_r"], sim.gravity, self.config.no_slip,
-                             self.config.clamp_pressure, P["u_bc"])
+    def setup(self, sim):
+        P = sim.particles
+        wall = P["mobile"] == 0
+        P["V_wall"][wall] = P["m"][wall] / sim.phases["rho0"][P["phase"][wall]]
+        fluid_phases = [sim.phases.names.index(p) for p in sim.scene.fluid_phases]
+        self.p_floor = float(np.min(sim.phases["p_r"][fluid_phases])) if fluid_phases else 0.0
+        P["rho_wall"][wall] = sim.phases["rho0"][None, :]
+
+    def pair_terms(self, scene):
+        return [PairTerm("extrapolate", "wall-fluid", pair=fluid_average, sums=6, finish=wall_values,
+                         writes=("p", "u_bc", "rho_wall"), args=("g", "p_floor", "clamp", "no_slip"),
+                         hook="prepare")]
+
+    def pair_args(self, sim):
+        return {"g": sim.gravity, "p_floor": self.p_floor, "clamp": self.config.clamp_pressure,
+                "no_slip": self.config.no_slip}
 
 
 @hookimpl

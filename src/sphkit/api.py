@@ -11,11 +11,8 @@ A physics is a small class::
         def needed(cls, scene, config):   # -> (bool, reason): model only what a scene needs
             return scene.n_fluid > 0, "the scene has fluid"
 
-        def fields(self, scene):          # per-particle arrays it needs
-            return [Field("my_quantity")]
-
-        def rates(self, sim):             # add to sim.particles.rate(...) with a numba loop
-            ...
+        def pair_terms(self, scene):      # the pair interactions: the core writes the loop
+            return [PairTerm("push", relation="fluid-fluid", pair=my_pair, into=("rate:u",))]
 
 and a module that offers it::
 
@@ -24,13 +21,13 @@ and a module that offers it::
         return [MyForce]
 
 registered under the entry-point group ``sphkit`` or named in a case's ``plugins:`` list.
-Optional stage methods: ``setup``, ``prepare``, ``rates``, ``dt_limit``, ``after_step``,
-``diagnostics`` (see :mod:`sphkit.hookspecs`).
+The contract (what each stage method may do, what a plugin may read) is written on
+:class:`Physics` and :class:`SimulationView`; pair terms are described in :mod:`sphkit.terms`.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, ClassVar, Literal
+from typing import Any, ClassVar, Literal, Protocol
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict
@@ -38,6 +35,7 @@ from pydantic import BaseModel, ConfigDict
 from .hookspecs import hookimpl
 from .kernels import CUBIC_SPLINE, HYPERBOLIC, WENDLAND_C2, w_and_f, w_self
 from .particles import Field
+from .terms import PairTerm, RELATIONS
 
 #: The explicit order in which the stages of the active physics run in every hook.
 STAGES = (
@@ -97,8 +95,65 @@ class Scene:
         return self.initial.get(name)
 
 
+class SimulationView(Protocol):
+    """What a plugin may use of the simulation it runs in (the rest is the core's).
+
+    Stage rules:
+
+    * ``particles``: fields by name (``P["rho"]``), rates of integrated fields
+      (``P.rate("u")``); a plugin reads the fields of the run and writes only the fields it
+      declares in ``fields()`` (and the core's ``x``, ``u`` in ``after_step``).
+    * ``nbrs``: the pair list (CSR ``offsets``, ``idx``) with geometry ``rij, r, w, f`` at the
+      current positions; listed pairs beyond the support carry W = grad W = 0 exactly. In
+      ``prepare`` and ``rates`` it is valid for the positions being evaluated; in
+      ``after_step`` it has been updated to the end-of-step positions.
+    * ``phases``: per-phase constants by name, indexed by the field ``phase``; a plugin adds
+      only the constants it declares in ``provides`` (at ``setup``).
+    * ``shared``: run-wide values by name; a plugin sets only what it declares in ``provides``
+      and reads only what it declares in ``requires`` (checked at ``sphkit check``).
+    """
+
+    dim: int
+    dx: float
+    h: float
+    kernel: int
+    t: float
+    dt: float
+    step: int
+    max_speed: float
+    gravity: np.ndarray
+    scene: "Scene"
+    particles: Any
+    nbrs: Any
+    phases: Any
+    shared: dict[str, Any]
+
+
 class Physics:
-    """Base of a physics plugin: class attributes describe it, methods implement stages."""
+    """Base of a physics plugin: class attributes describe it, methods implement stages.
+
+    Each simulation builds its own instance from (class, config): state kept on ``self``
+    belongs to one run. Per-particle state must be a declared field (``fields()``) so that
+    reordering, splitting and merging carry it along.
+
+    Stage methods, each optional, called once per simulation step in stage order:
+
+    * ``setup(sim)``: once, after the particles exist: resolve parameters, set initial
+      values, put declared ``provides`` into ``sim.phases`` / ``sim.shared``.
+    * ``prepare(sim)``: before each rate evaluation, after the generated ``prepare`` passes:
+      derived quantities; may overwrite the plugin's own fields.
+    * ``rates(sim)``: after the generated ``rates`` passes; only *adds* to rate arrays
+      (they were zeroed before the evaluation).
+    * ``dt_limit(sim) -> float | None``: the largest stable step this physics allows [s].
+    * ``after_step(sim)``: after a complete step, after the generated ``after_step`` passes:
+      corrections, topology changes (``sim.resize``).
+    * ``diagnostics(sim) -> dict``: at the end: ``{metric: {value, reference, error,
+      tolerance}}``.
+
+    Pair interactions are not written as loops: ``pair_terms(scene)`` declares them and
+    ``pair_args(sim)`` hands them their parameters; a hand-written numba loop in ``rates``
+    remains possible for what does not fit a pair term (the documented exception).
+    """
 
     name: ClassVar[str] = ""
     stage: ClassVar[str] = "forces"
@@ -106,6 +161,10 @@ class Physics:
     summary: ClassVar[str] = ""
     Config: ClassVar[type[PluginConfig]] = PluginConfig
     phase_properties: ClassVar[dict[str, PhaseProperty]] = {}
+    #: per-phase constants (sim.phases) or run values (sim.shared) this physics sets at setup
+    provides: ClassVar[tuple[str, ...]] = ()
+    #: per-phase constants or run values it reads outside its pair terms
+    requires: ClassVar[tuple[str, ...]] = ()
 
     def __init__(self, config: PluginConfig):
         self.config = config
@@ -125,6 +184,14 @@ class Physics:
         """Per-particle arrays this physics reads or writes beyond the core ones."""
         return []
 
+    def pair_terms(self, scene: Scene) -> list[PairTerm]:
+        """The pair (and per-particle) terms this physics adds to the generated loops."""
+        return []
+
+    def pair_args(self, sim: SimulationView) -> dict[str, Any]:
+        """Values of the ``args`` its pair terms take, before every pass (scalars or arrays)."""
+        return {}
+
     def dt_estimate(self, scene: Scene) -> float | None:
         """A time-step estimate before the run (for the plan); None if no limit."""
         return None
@@ -140,5 +207,6 @@ class Physics:
 
 __all__ = [
     "STAGES", "PluginConfig", "PhaseProperty", "Scene", "Physics", "Field", "hookimpl",
+    "PairTerm", "RELATIONS", "SimulationView",
     "w_and_f", "w_self", "HYPERBOLIC", "CUBIC_SPLINE", "WENDLAND_C2",
 ]

@@ -1,14 +1,16 @@
 """Cell-list neighbour search: counting sort into cells, then a CSR list of pairs.
 
 The list is a gather list (each particle stores all its neighbours), so every physics loop
-is a `prange` over particles with no atomics. For each pair it stores the separation
-r_ab = x_a - x_b (minimum image on periodic axes), |r_ab|, W_ab and F_ab = W'(r)/r, so
-plugins never recompute kernels.
+is a `prange` over particles with no atomics. It stores only the neighbour indices: the
+generated pair loops (sphkit.loops) compute r_ab = x_a - x_b (minimum image on periodic
+axes), |r_ab|, W_ab and F_ab = W'(r)/r on the fly, which costs less than streaming them from
+memory. For hand-written loops and probes the same geometry is available as `rij, r, w, f`,
+computed on first access after an update at the current positions.
 
 Verlet skin: the pairs are searched within 2h + skin and reused while no particle has moved
-more than skin/2 since; in between only the pair geometry and kernel values are refreshed.
-A listed pair may therefore lie beyond the support: its W and F are exactly zero, so every
-sum over W or grad W is unaffected (code that uses r alone must test r < 2h).
+more than skin/2 since. A listed pair may therefore lie beyond the support: generated loops
+skip it, and in `w, f` it carries exactly zero, so every sum over W or grad W is unaffected
+(code that uses r alone must test r < 2h).
 """
 from __future__ import annotations
 
@@ -116,7 +118,7 @@ def _neighbor_cell(c: int, off: int, n: int, periodic: int) -> int:
 
 @njit(parallel=True, cache=True)
 def _scan_pairs(x, lo, hi, ncell, periodic, starts, order, cell_of, radius, fill,
-                nnb, offsets, idx, rij, r, w, f, kind, h):
+                nnb, offsets, idx):
     """Visit the 3^d cells around each particle; count pairs (fill=False) or store them."""
     n, dim = x.shape
     r2max = radius * radius
@@ -155,13 +157,6 @@ def _scan_pairs(x, lo, hi, ncell, periodic, starts, order, cell_of, radius, fill
                             cnt += 1
                             continue
                         idx[p] = j
-                        for a in range(dim):
-                            rij[p, a] = _min_image(x[i, a] - x[j, a], hi[a] - lo[a], periodic[a])
-                        rr = np.sqrt(r2)
-                        r[p] = rr
-                        wv, fv = w_and_f(rr, kind, dim, h)
-                        w[p] = wv
-                        f[p] = fv
                         p += 1
         if not fill:
             nnb[i] = cnt
@@ -230,15 +225,17 @@ class NeighborList:
     grid: Grid
     offsets: np.ndarray = field(default=None)
     idx: np.ndarray = field(default=None)
-    rij: np.ndarray = field(default=None)
-    r: np.ndarray = field(default=None)
-    w: np.ndarray = field(default=None)
-    f: np.ndarray = field(default=None)
     npairs: int = 0
     skin: float = 0.0  # [m], beyond the support 2h
     builds: int = 0
     refreshes: int = 0
     _x_ref: np.ndarray = field(default=None, repr=False)
+    _x: np.ndarray = field(default=None, repr=False)  # the positions of the last update
+    _geometry_valid: bool = False
+    _rij: np.ndarray = field(default=None, repr=False)
+    _r: np.ndarray = field(default=None, repr=False)
+    _w: np.ndarray = field(default=None, repr=False)
+    _f: np.ndarray = field(default=None, repr=False)
     # scratch for the cell list, reused between builds
     _cell_of: np.ndarray = field(default=None, repr=False)
     _counts: np.ndarray = field(default=None, repr=False)
@@ -249,6 +246,44 @@ class NeighborList:
     @property
     def support(self) -> float:
         return SUPPORT_RADIUS * self.h
+
+    @property
+    def box(self) -> np.ndarray:
+        """Length of the grid box per axis (3 entries): the period on periodic axes."""
+        return self.grid.hi - self.grid.lo
+
+    def _geometry(self):
+        if not self._geometry_valid:
+            cap = self.idx.size
+            if self._r is None or self._r.size < cap:
+                self._rij = np.empty((cap, self.dim))
+                self._r = np.empty(cap)
+                self._w = np.empty(cap)
+                self._f = np.empty(cap)
+            g = self.grid
+            _refresh_pairs(self._x, g.lo, g.hi, g.periodic, self.offsets, self.idx, self._rij,
+                           self._r, self._w, self._f, self.kernel, self.h, self.npairs)
+            self._geometry_valid = True
+        return self._rij, self._r, self._w, self._f
+
+    @property
+    def rij(self) -> np.ndarray:
+        """x_a - x_b of every listed pair (minimum image), at the current positions."""
+        return self._geometry()[0]
+
+    @property
+    def r(self) -> np.ndarray:
+        return self._geometry()[1]
+
+    @property
+    def w(self) -> np.ndarray:
+        """W_ab of every listed pair; exactly 0 beyond the support."""
+        return self._geometry()[2]
+
+    @property
+    def f(self) -> np.ndarray:
+        """F_ab = W'(r)/r of every listed pair (grad_a W_ab = f rij); 0 beyond the support."""
+        return self._geometry()[3]
 
     @property
     def radius(self) -> float:
@@ -274,14 +309,14 @@ class NeighborList:
         return self._order
 
     def update(self, x: np.ndarray) -> None:
-        """Make the list valid for positions x: refresh the pairs, or rebuild if needed."""
+        """Make the list valid for positions x: keep the pairs, or rebuild if needed."""
         g = self.grid
+        self._x = x
+        self._geometry_valid = False
         if (self._x_ref is None or self._x_ref.shape != x.shape or self.skin <= 0.0
                 or _max_displacement(x, self._x_ref, g.lo, g.hi, g.periodic) > 0.5 * self.skin):
             self.build(x)
             return
-        _refresh_pairs(x, g.lo, g.hi, g.periodic, self.offsets, self.idx, self.rij, self.r,
-                       self.w, self.f, self.kernel, self.h, self.npairs)
         self.refreshes += 1
 
     def invalidate(self) -> None:
@@ -290,10 +325,6 @@ class NeighborList:
 
     def _allocate_pairs(self, cap: int) -> None:
         self.idx = np.empty(cap, dtype=np.int32)
-        self.rij = np.empty((cap, self.dim))
-        self.r = np.empty(cap)
-        self.w = np.empty(cap)
-        self.f = np.empty(cap)
 
     def build(self, x: np.ndarray) -> None:
         """Rebuild the pair list for positions x (n, dim)."""
@@ -302,16 +333,16 @@ class NeighborList:
         if self.idx is None:
             self._allocate_pairs(16)
         _scan_pairs(x, g.lo, g.hi, g.ncell, g.periodic, self._starts, self._order,
-                    self._cell_of, self.radius, False, self._nnb, self.offsets, self.idx,
-                    self.rij, self.r, self.w, self.f, self.kernel, self.h)
+                    self._cell_of, self.radius, False, self._nnb, self.offsets, self.idx)
         total = _prefix(self._nnb, self.offsets)
         if self.idx.size < total:
             self._allocate_pairs(int(total * 1.25) + 16)  # headroom: rebuilds rarely allocate
         _scan_pairs(x, g.lo, g.hi, g.ncell, g.periodic, self._starts, self._order,
-                    self._cell_of, self.radius, True, self._nnb, self.offsets, self.idx,
-                    self.rij, self.r, self.w, self.f, self.kernel, self.h)
+                    self._cell_of, self.radius, True, self._nnb, self.offsets, self.idx)
         self.npairs = total
         self.builds += 1
+        self._x = x
+        self._geometry_valid = False
         if self.skin > 0.0:
             if self._x_ref is None or self._x_ref.shape != x.shape:
                 self._x_ref = np.empty_like(x)

@@ -1,25 +1,29 @@
-"""Reusable SPH operators over the pair list (numerics, no physics): part of the public API.
+"""Reusable SPH pieces for pair terms (numerics, no physics): part of the public API.
 
-`diffusion_rate` is the pairwise Laplacian of Cleary & Monaghan (1999), the form of the seed's
-heat and species equations:
+All are ``@njit(inline="always")``, so a pair term that calls them compiles into the
+generated loop with no call overhead.
 
-    dphi_a/dt += (1 / C_a) sum_b m_b K_ab r_ab.grad_a W_ab / (rho_a rho_b (r_ab^2 + eta)) (phi_a - phi_b)
+`diffusion_flux` is one pair of the Cleary & Monaghan (1999) Laplacian, the form of the
+seed's heat and species equations:
 
-with K_ab built from per-particle coefficients k (conductivity kappa for heat, rho D for
-species): "arithmetic" K_ab = k_a + k_b (the seed), or "harmonic" K_ab = 4 k_a k_b / (k_a + k_b),
-the series conductance of the two half-distances, equal to k_a + k_b for one material.
-Each pair's flux is antisymmetric, so sum_a m_a C_a phi_a is conserved to round-off.
+    dphi_a/dt += (1 / C_a) sum_b V_b K_ab r_ab.grad_a W_ab / (rho_a (r_ab^2 + eta)) (phi_a - phi_b)
+
+with V_b = m_b / rho_b and K_ab from per-particle coefficients k (conductivity kappa for heat,
+rho D for species): "arithmetic" K_ab = k_a + k_b (the seed), or "harmonic"
+K_ab = 4 k_a k_b / (k_a + k_b), the series conductance of the two half-distances, equal to
+k_a + k_b for one material. Each pair's flux is antisymmetric, so sum_a m_a C_a phi_a is
+conserved to round-off.
 """
 from __future__ import annotations
 
-from numba import njit, prange
+from numba import njit
 
 ARITHMETIC = 0
 HARMONIC = 1
 MEANS = {"arithmetic": ARITHMETIC, "harmonic": HARMONIC}
 
 
-@njit(cache=True)
+@njit(inline="always")
 def pair_coefficient(ka: float, kb: float, mean: int) -> float:
     if mean == HARMONIC:
         s = ka + kb
@@ -27,39 +31,40 @@ def pair_coefficient(ka: float, kb: float, mean: int) -> float:
     return ka + kb
 
 
-@njit(parallel=True, cache=True)
-def diffusion_rate(offsets, idx, r, f, m, rho, phase, phi, k_phase, times_rho, capacity_phase,
-                   mobile, couples, held_factor, mean, eta2, rate):
-    """Add the diffusion rate of phi to `rate` for the particles that evolve it: mobile
-    particles of a phase with a coefficient (k_phase > 0).
+@njit(inline="always")
+def diffusion_flux(vb: float, rho_a: float, kab: float, f: float, r: float, eta2: float,
+                   dphi: float) -> float:
+    """V_b K_ab F_ab r^2 / (rho_a (r^2 + eta)) (phi_a - phi_b): one pair of the Laplacian."""
+    r2 = r * r
+    return vb * kab * f * r2 / (rho_a * (r2 + eta2)) * dphi
 
-    The coefficient of particle a is k_phase[phase[a]], times rho[a] if times_rho (rho D
-    for species); C_a = capacity_phase[phase[a]]. couples[b] = 0 removes b from every sum
-    (an adiabatic or impermeable wall). A coupled neighbour without a coefficient holds its
-    value (a liquid holding Y_s): it uses K_ab = held_factor * k_a, and 2 makes that value a
-    Dirichlet condition, as in the seed's evaporation flux 2 rho_g D_g.
-    """
-    n = phi.shape[0]
-    for a in prange(n):
-        if not (mobile[a] and k_phase[phase[a]] > 0.0):
-            continue
-        ka = k_phase[phase[a]] * (rho[a] if times_rho else 1.0)
-        acc = 0.0
-        for kk in range(offsets[a], offsets[a + 1]):
-            fk = f[kk]
-            if fk == 0.0:
-                continue
-            b = idx[kk]
-            if not couples[b]:
-                continue
-            kb = k_phase[phase[b]] * (rho[b] if times_rho else 1.0)
-            if kb == 0.0:  # b holds its value (a liquid at Y_s, a wall at T_w without kappa)
-                kab = held_factor * ka
-            else:
-                kab = pair_coefficient(ka, kb, mean)
-            r2 = r[kk] * r[kk]
-            acc += m[b] * kab * fk * r2 / (rho[a] * rho[b] * (r2 + eta2)) * (phi[a] - phi[b])
-        rate[a] += acc / capacity_phase[phase[a]]
+
+@njit(inline="always")
+def dot_diff(v, a, b, rx, ry, rz, dim):
+    """(v_a - v_b) . r_ab for a vector field v of shape (n, dim)."""
+    s = (v[a, 0] - v[b, 0]) * rx
+    if dim > 1:
+        s += (v[a, 1] - v[b, 1]) * ry
+    if dim > 2:
+        s += (v[a, 2] - v[b, 2]) * rz
+    return s
+
+
+@njit(inline="always")
+def dot_r(g, rx, ry, rz, dim):
+    """g . r_ab for a constant vector g (gravity)."""
+    s = g[0] * rx
+    if dim > 1:
+        s += g[1] * ry
+    if dim > 2:
+        s += g[2] * rz
+    return s
+
+
+@njit(inline="always")
+def component(v, a, d, dim):
+    """v[a, d], or 0 for d >= dim (pair terms return x, y, z in every dimension)."""
+    return v[a, d] if d < dim else 0.0
 
 
 @njit(cache=True)

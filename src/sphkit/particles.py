@@ -13,6 +13,8 @@ class Field:
 
     components: 1 for a scalar, "dim" for a vector of the run's dimension, or an int.
     integrated: the integrator advances it with the rate array `particles.rate(name)`.
+    keep_2d: an int number of components keeps the shape (n, components) even when it is 1
+    (a per-phase table with one phase).
     """
 
     name: str
@@ -21,12 +23,13 @@ class Field:
     default: float = 0.0
     integrated: bool = False
     doc: str = ""
+    keep_2d: bool = False
 
     def shape(self, n: int, dim: int) -> tuple[int, ...]:
         if self.components == "dim":
             return (n, dim)  # vectors stay 2D arrays, also in 1D
         c = int(self.components)
-        return (n,) if c == 1 else (n, c)
+        return (n,) if c == 1 and not self.keep_2d else (n, c)
 
 
 #: Fields every run has; everything else is declared by plugins.

@@ -1,14 +1,17 @@
 """The plan of a run: which physics are active and why, which fields exist, how big it is."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from pydantic import ValidationError
 
-from .api import STAGES, Physics, Scene
+from .api import STAGES, Physics, PluginConfig, Scene
+from .kernels import kernel_id
+from .loops import build_loops
 from .particles import CORE_FIELDS, Field
 from .plugins import Offer
 from .scene import Layout, build_layout, make_scene
+from .terms import BoundTerm, Namespace
 
 
 @dataclass
@@ -22,14 +25,41 @@ class Decision:
 
 
 @dataclass
+class ActivePhysics:
+    """An active physics as the plan holds it: class and config; each simulation makes its own
+    instance. `declared` is an instance used only to ask for declarations (fields, terms,
+    estimates), never run."""
+
+    cls: type[Physics]
+    config: PluginConfig
+    declared: Physics = field(repr=False, default=None)
+
+    def __post_init__(self):
+        if self.declared is None:
+            self.declared = self.cls(self.config)
+
+    @property
+    def name(self) -> str:
+        return self.cls.name
+
+    @property
+    def stage(self) -> str:
+        return self.cls.stage
+
+    def make(self) -> Physics:
+        return self.cls(self.config)
+
+
+@dataclass
 class Plan:
     case: object
     scene: Scene
     layout: Layout
     decisions: list[Decision]
-    physics: list[Physics]  # active, in stage order
+    physics: list[ActivePhysics]  # active, in stage order
     fields: list[Field]  # beyond the core fields
     dt_estimate: float | None
+    passes: list[tuple[str, list[str]]] = field(default_factory=list)  # generated loops: label, terms
 
     @property
     def n_particles(self) -> int:
@@ -42,7 +72,64 @@ class Plan:
         return int(self.case.time.t_end / self.dt_estimate) + 1
 
     def physics_named(self, name: str) -> Physics | None:
-        return next((p for p in self.physics if p.name == name), None)
+        """A fresh instance of an active physics (for questions about the plan), or None."""
+        return next((p.make() for p in self.physics if p.name == name), None)
+
+
+def bound_terms(physics: list[Physics], scene: Scene) -> list[BoundTerm]:
+    """The pair terms of the given instances, in stage order (the program order of the loops)."""
+    out, order = [], 0
+    for phys in physics:
+        for term in phys.pair_terms(scene):
+            out.append(BoundTerm(phys.name, term, order))
+            order += 1
+    return out
+
+
+def field_widths(fields: dict[str, Field], dim: int):
+    def width(name: str) -> int:
+        f = fields[name]
+        return 3 if f.components == "dim" else int(f.components)
+    return width
+
+
+def check_contracts(physics: list[Physics], scene: Scene, fields: dict[str, Field],
+                    phase_constants: set[str], dim: int, kernel: int, periodic) -> list:
+    """Every name a plugin reads is provided by someone, every field it writes is its own.
+    Returns the pass layout (label, terms); raises ValueError naming the plugin otherwise."""
+    core = {f.name for f in CORE_FIELDS}
+    provided = set(phase_constants)
+    for phys in physics:
+        provided |= set(phys.provides)
+    for phys in physics:
+        for name in phys.requires:
+            if name not in provided:
+                who = sorted(p.name for p in physics if name in p.provides)
+                raise ValueError(f"{phys.section}.{phys.name} requires {name!r}, which no active physics "
+                                 f"provides{' (' + ', '.join(who) + ')' if who else ''}; "
+                                 "enable the physics that provides it or disable this one")
+    own = {phys.name: {f.name for f in phys.fields(scene)} | core for phys in physics}
+    bound = bound_terms(physics, scene)
+    for b in bound:
+        for w in b.term.writes:
+            if not w.startswith("rate:") and w not in own[b.plugin]:
+                raise ValueError(f"physics.{b.plugin}: pair term {b.term.name!r} writes {w!r}, a field "
+                                 "it does not declare in fields(); a plugin writes only its own fields")
+    ns = Namespace(fields, {n for n, f in fields.items() if f.integrated}, provided)
+    _, layout = build_loops(bound, ns, field_widths(fields, dim), dim, kernel, periodic, compile=False)
+    return [(label, [u.bound.label for u in group]) for label, group in layout]
+
+
+def _declared_fields(active: list[ActivePhysics], scene: Scene) -> dict[str, Field]:
+    fields: dict[str, Field] = {}
+    core = {f.name for f in CORE_FIELDS}
+    for phys in (a.declared for a in active):
+        for f in phys.fields(scene):
+            if f.name not in core or f.integrated:
+                fields.setdefault(f.name, f)
+                if f.integrated and not fields[f.name].integrated:
+                    fields[f.name] = f
+    return fields
 
 
 def make_plan(case, offers: dict[str, Offer]) -> Plan:
@@ -71,22 +158,34 @@ def make_plan(case, offers: dict[str, Offer]) -> Plan:
             ok, why = cls.needed(scene, config)
         decisions.append(Decision(name, cls.section, cls.stage, ok, why, offer.source))
         if ok:
-            active.append(cls(config))
-    fields: dict[str, Field] = {}
-    core = {f.name for f in CORE_FIELDS}
-    for phys in active:
-        for f in phys.fields(scene):
-            if f.name not in core or f.integrated:
-                fields.setdefault(f.name, f)
-                if f.integrated and not fields[f.name].integrated:
-                    fields[f.name] = f
-    estimates = [e for e in (p.dt_estimate(scene) for p in active) if e]
+            active.append(ActivePhysics(cls, config))
+    fields = _declared_fields(active, scene)
+    # a physics the scene asked for (auto) that acts on a rate nobody integrates has nothing
+    # to act on (surface tension with momentum off): it stays off, and the plan says why
+    integrated = {n for n, f in fields.items() if f.integrated} | {f.name for f in CORE_FIELDS if f.integrated}
+    for a in list(active):
+        targets = {w[5:] for t in a.declared.pair_terms(scene) for w in t.into + t.writes
+                   if w.startswith("rate:")}
+        missing = sorted(targets - integrated)
+        if missing and a.config.enabled == "auto":
+            active.remove(a)
+            d = next(d for d in decisions if d.name == a.name)
+            d.active = False
+            d.reason = f"it acts on {', '.join(missing)}, which no active physics integrates"
+    fields = _declared_fields(active, scene)
+    estimates = [e for e in (p.declared.dt_estimate(scene) for p in active) if e]
     dt = min(estimates) * case.time.cfl if estimates else None
     if case.time.dt != "auto":
         dt = case.time.dt
     elif dt and case.time.dt_max:
         dt = min(dt, case.time.dt_max)
-    return Plan(case, scene, layout, decisions, active, list(fields.values()), dt)
+    all_fields = {f.name: f for f in CORE_FIELDS}
+    all_fields.update(fields)
+    phase_constants = {k for props in scene.phases.values() for k in props}
+    periodic = tuple(case.domain.periodic or [False] * case.dimension)
+    passes = check_contracts([a.declared for a in active], scene, all_fields, phase_constants,
+                             case.dimension, kernel_id(case.resolution.kernel), periodic)
+    return Plan(case, scene, layout, decisions, active, list(fields.values()), dt, passes)
 
 
 def format_plan(plan: Plan) -> str:
@@ -114,8 +213,12 @@ def format_plan(plan: Plan) -> str:
         mark = "ON " if d.active else "off"
         lines.append(f"  [{mark}] {d.section}.{d.name:<18} stage {d.stage:<12} {d.reason}")
     for phys in plan.physics:
-        for line in getattr(phys, "plan_notes", lambda scene: [])(s):
+        for line in getattr(phys.declared, "plan_notes", lambda scene: [])(s):
             lines.append(f"      {phys.name}: {line}")
+    if plan.passes:
+        lines.append("generated pair loops (one pass over the pairs each):")
+        for label, terms in plan.passes:
+            lines.append(f"  {label:<13} {', '.join(terms)}")
     integrated = {f.name for f in plan.fields if f.integrated}
     core = ", ".join(f.name + ("*" if f.name in integrated else "") for f in CORE_FIELDS)
     core_names = {f.name for f in CORE_FIELDS}

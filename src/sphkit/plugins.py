@@ -1,6 +1,7 @@
 """Plugin discovery: the entry-point group ``sphkit`` plus modules a case names."""
 from __future__ import annotations
 
+import hashlib
 import importlib
 import importlib.util
 import sys
@@ -31,7 +32,11 @@ def _load_module(spec: str, base_dir: Path | None):
             path = base_dir / path
         if not path.exists():
             raise FileNotFoundError(f"plugins: file {str(path)!r} does not exist")
-        name = f"sphkit_user_{path.stem}_{abs(hash(str(path.resolve()))) % 10**8}"
+        # a name stable across processes: generated loops import the plugin's terms by it
+        digest = hashlib.sha256(str(path.resolve()).encode()).hexdigest()[:10]
+        name = f"sphkit_user_{path.stem}_{digest}"
+        if name in sys.modules:
+            return sys.modules[name], str(path)
         mod_spec = importlib.util.spec_from_file_location(name, path)
         module = importlib.util.module_from_spec(mod_spec)
         sys.modules[name] = module

@@ -177,6 +177,7 @@ def run_plan(plan: Plan, out: Path, overwrite: bool = False, quiet: bool = False
         "loop_s": loop_s,
         "particle_steps_per_s": (sim.particles.n * len(rest) / loop_s) if loop_s > 0 else None,
         "time_per_plugin_s": {k: round(v, 6) for k, v in sim.timers.items()},
+        "time_per_loop_s": {k: round(v, 6) for k, v in sim.loop_timers().items()},
         "active_physics": [p.name for p in plan.physics],
         "fields": sorted(sim.particles.arrays),
         "metrics": metrics,

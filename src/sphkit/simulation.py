@@ -10,9 +10,11 @@ import pluggy
 from . import hookspecs
 from .integrator import Midpoint, speed_check
 from .kernels import SUPPORT_RADIUS, kernel_id
+from .loops import Loops, build_loops
 from .neighbors import Grid, NeighborList
 from .particles import Particles
-from .plan import Plan
+from .plan import Plan, bound_terms, field_widths
+from .terms import Namespace
 
 STAGE_HOOKS = ("setup", "prepare", "rates", "dt_limit", "after_step", "diagnostics")
 
@@ -84,15 +86,19 @@ class Simulation:
         skin = case.resolution.neighbor_skin * self.h
         self.grid = self._grid(SUPPORT_RADIUS * self.h + skin)
         self.nbrs = NeighborList(self.dim, self.kernel, self.h, self.grid, skin=skin)
+        self.next_id = n
         self.integrator = Midpoint(P)
         self.timers = {"neighbors": 0.0, **{p.name: 0.0 for p in plan.physics}}
+        # each simulation has its own instances: state on a physics belongs to one run
+        self.physics = {p.name: p.make() for p in plan.physics}
+        self.shared: dict = {}
+        self.loops = Loops()
         self.pm = pluggy.PluginManager("sphkit")
         self.pm.add_hookspecs(hookspecs)
         # pluggy calls implementations last-registered-first: register in reverse plan order
         # (STAGES, then name within a stage) so every hook runs the physics in that order.
-        for phys in reversed(plan.physics):
+        for phys in reversed(list(self.physics.values())):
             self.pm.register(_adapter(phys, self.timers), name=phys.name)
-        self.physics = {p.name: p for p in plan.physics}
         self.t = 0.0
         self.step = 0
         self.dt = 0.0
@@ -118,7 +124,27 @@ class Simulation:
         return self.pm.hook
 
     def setup(self) -> None:
+        """Plugins' setup (in stage order), then the generated loops of their pair terms."""
         self.hook.sphkit_setup(sim=self)
+        for phys in self.physics.values():
+            for name in phys.provides:
+                if name not in self.phases and name not in self.shared:
+                    raise RuntimeError(f"{phys.section}.{phys.name} declares that it provides {name!r} "
+                                       "but did not set it in setup (sim.phases or sim.shared)")
+        P = self.particles
+        ns = Namespace(P.fields, set(P.rates), set(self.phases.arrays))
+        t0 = time.perf_counter()
+        self.loops, _ = build_loops(bound_terms(list(self.physics.values()), self.scene), ns,
+                                    field_widths(P.fields, self.dim), self.dim, self.kernel,
+                                    tuple(self.case.domain.periodic or [False] * self.dim))
+        self.timers["loops (load)"] = time.perf_counter() - t0
+
+    def _pair_args(self) -> dict:
+        return {name: phys.pair_args(self) for name, phys in self.physics.items()}
+
+    def _run_loops(self, hook: str) -> None:
+        if self.loops.has(hook):
+            self.loops.run(hook, self, self._pair_args())
 
     def evaluate(self) -> None:
         """Neighbours, derived quantities and all rates at the current state."""
@@ -127,15 +153,49 @@ class Simulation:
         self.nbrs.update(P["x"])
         self.timers["neighbors"] += time.perf_counter() - t0
         P.zero_rates()
+        self._run_loops("prepare")
         self.hook.sphkit_prepare(sim=self)
         P.rate("x")[:] = P["u"]
+        self._run_loops("rates")
         self.hook.sphkit_rates(sim=self)
 
+    def after_step(self) -> None:
+        """The after_step passes (on the pair list updated to the new positions), then hooks."""
+        if self.loops.has("after_step"):
+            t0 = time.perf_counter()
+            self.nbrs.update(self.particles["x"])
+            self.timers["neighbors"] += time.perf_counter() - t0
+            self._run_loops("after_step")
+        self.hook.sphkit_after_step(sim=self)
+
+    def loop_timers(self) -> dict[str, float]:
+        """Seconds spent in each generated pass, keyed 'hook#i: terms'."""
+        return {f"{p.label}: {', '.join(p.terms)}": p.seconds
+                for ps in self.loops.passes.values() for p in ps}
+
     def reorder(self) -> None:
-        """Sort particles by cell for memory locality."""
+        """Sort particles by cell for memory locality (every declared field moves along)."""
         perm = self.nbrs.sort_order(self.particles["x"]).copy()
         self.particles.reorder(perm)
         self.nbrs.invalidate()
+
+    def resize(self, keep: np.ndarray, new: dict[str, np.ndarray] | None = None) -> np.ndarray:
+        """Remove the particles where `keep` is False and append `new` rows (field -> values).
+
+        Every allocated field, core and plugin-declared, and every rate array is shrunk and
+        grown together; new particles get fresh ids (returned) and the fields they are not
+        given take their declared defaults; the pair list is rebuilt at the next evaluation.
+        """
+        P = self.particles
+        new = dict(new or {})
+        add = len(next(iter(new.values()))) if new else 0
+        ids = np.arange(self.next_id, self.next_id + add, dtype=np.int64)
+        if add:
+            new["id"] = ids
+            self.next_id += add
+        P.resize(np.asarray(keep, dtype=bool), new if add else None)
+        self.nbrs.invalidate()
+        return ids
 
     def time_step(self) -> float:
         """The smallest limit reported by the active physics, times the case's cfl factor."""
@@ -164,7 +224,7 @@ class Simulation:
             dt = t_stop - self.t
         self.dt = dt
         self.integrator.step(self, dt)
-        self.hook.sphkit_after_step(sim=self)
+        self.after_step()
         self.step += 1
         P = self.particles
         self.max_speed, finite = speed_check(P["u"], P["rho"], P["mobile"])
