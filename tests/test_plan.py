@@ -1,5 +1,6 @@
 """The plan: only the physics a scene needs, only their fields, in the explicit stage order."""
 import numpy as np
+import pytest
 
 from conftest import case_from, still_water
 from sphkit.api import STAGES
@@ -12,7 +13,8 @@ def test_isothermal_single_phase_allocates_no_heat_species_or_mass_transfer():
     assert active == {"continuity", "momentum", "walls"}
     sim = Simulation(plan)
     arrays = set(sim.particles.arrays) | set(sim.particles.rates)
-    assert arrays == {"x", "u", "m", "rho", "phase", "mobile", "id", "p", "u_bc"}
+    # p from continuity; u_bc, V_wall and rho_wall are what the walls present to the fluid
+    assert arrays == {"x", "u", "m", "rho", "phase", "mobile", "id", "p", "u_bc", "V_wall", "rho_wall"}
     for name in ("T", "Y", "mdot", "m_dot", "Y_s"):
         assert name not in arrays
     # the body's temperature is noted, not allocated
@@ -29,31 +31,41 @@ def test_decisions_say_why():
 
 
 def test_enabled_flag_overrides_needed():
-    plan = case_from(still_water(walls={"enabled": False}))
-    assert "walls" not in {p.name for p in plan.physics}
+    plan = case_from(still_water(shifting={"enabled": False}))
+    assert "shifting" not in {p.name for p in plan.physics}
+    plan = case_from(still_water(shifting={"enabled": True}))
+    assert "shifting" in {p.name for p in plan.physics}
 
 
-def test_hooks_run_in_stage_order():
+def test_a_missing_provider_fails_at_check_naming_it():
+    """Wall bodies without the walls physics: the wall terms of continuity and momentum need
+    what the walls provide (V_wall, rho_wall, u_bc), and the plan says so."""
+    with pytest.raises(ValueError, match=r"physics\.continuity: pair term 'wall_divergence' needs 'V_wall', "
+                                         r"which physics walls provides, but it is not active"):
+        case_from(still_water(walls={"enabled": False}))
+
+
+def test_terms_and_hooks_run_in_stage_order():
+    """Generated passes hold the terms in stage order; hand-written hooks run in stage order."""
     plan = case_from(still_water(shifting={}))
+    for hook in ("prepare", "rates", "after_step"):
+        labels = [t for label, terms in plan.passes if label.startswith(hook) for t in terms]
+        stages = [plan.physics_named(t.split(".")[0]).stage for t in labels]
+        assert stages == sorted(stages, key=STAGES.index)
+    assert [label for label, _ in plan.passes] == ["prepare#1", "prepare#2", "rates#1",
+                                                   "after_step#1", "after_step#2", "after_step#3"]
+    # continuity and momentum, walls included, share one pass over the pairs
+    assert set(dict(plan.passes)["rates#1"]) == {
+        "continuity.divergence", "continuity.delta_sph", "continuity.wall_divergence",
+        "momentum.pressure_viscosity", "momentum.wall", "momentum.gravity"}
     sim = Simulation(plan)
-    for hook in ("sphkit_prepare", "sphkit_rates", "sphkit_after_step"):
+    for hook in ("sphkit_prepare", "sphkit_rates", "sphkit_after_step", "sphkit_dt_limit"):
         caller = getattr(sim.pm.hook, hook)
-        order = []
-        for impl in reversed(caller.get_hookimpls()):  # pluggy's call order
-            order.append(sim.physics[impl.plugin_name].stage)
+        order = [sim.physics[impl.plugin_name].stage for impl in reversed(caller.get_hookimpls())]
         assert order == sorted(order, key=STAGES.index)
-    calls = []
-    for phys in sim.physics.values():  # record the order in which the rates really run
-        original = phys.rates if hasattr(phys, "rates") else None
-        if original is None:
-            continue
-
-        def spy(s, _o=original, _n=phys.name):
-            calls.append(_n)
-            return _o(s)
-        phys.rates = spy
-    sim2 = Simulation(plan)
-    sim2.setup()
-    sim2.evaluate()
-    assert calls == ["continuity", "momentum"]
-    assert np.isfinite(sim2.particles.rate("u")).all()
+    sim.setup()
+    sim.evaluate()
+    assert np.isfinite(sim.particles.rate("u")).all()
+    # water at rest in hydrostatic balance: the pressure gradient carries the weight
+    fluid = sim.particles["mobile"] == 1
+    assert abs(np.mean(sim.particles.rate("u")[fluid, 1])) < 0.05 * 9.81

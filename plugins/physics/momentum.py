@@ -36,7 +36,7 @@ from __future__ import annotations
 from typing import Literal
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 from pydantic import Field as F
 
 from sphkit.api import Field, PairTerm, PhaseProperty, Physics, PluginConfig, hookimpl
@@ -156,11 +156,11 @@ def gravity(a, dim, g, rate_u):
         rate_u[a, d] += g[d]
 
 
-@njit(parallel=True, cache=True)
+@njit(cache=True)
 def max_norm(v, mobile):
     n, dim = v.shape
     m2 = 0.0
-    for i in prange(n):
+    for i in range(n):
         s = 0.0
         for d in range(dim):
             s += v[i, d] * v[i, d]

@@ -6,14 +6,14 @@ keeps the positions themselves inside [lo, hi).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from sphkit.api import Physics, hookimpl
 
 
-@njit(parallel=True, cache=True)
+@njit(cache=True)
 def wrap(x, lo, length, axes):
-    for i in prange(x.shape[0]):
+    for i in range(x.shape[0]):
         for a in axes:
             x[i, a] = lo[a] + (x[i, a] - lo[a]) % length[a]
 

@@ -179,6 +179,7 @@ class SurfaceTension(Physics):
     stage = "interface"
     summary = "CSF surface tension weighted toward the heavy phase; static contact angle at walls"
     Config = SurfaceTensionConfig
+    provides = ("contact_angle_deg",)
     phase_properties = {"sigma": PhaseProperty(None, "surface tension against the other phase [N/m]", ge=0.0)}
 
     @classmethod
@@ -211,6 +212,7 @@ class SurfaceTension(Physics):
         self.dt = self.dt_estimate(sim.scene)
         theta = math.radians(self.config.contact_angle or 90.0)
         self.cos_t, self.sin_t = math.cos(theta), math.sin(theta)
+        sim.shared["contact_angle_deg"] = self.config.contact_angle  # None: no wetting model
 
     def pair_terms(self, scene):
         wetting = scene.n_wall > 0

@@ -31,6 +31,7 @@ class ContactAngleCheck(Physics):
     section = "analysis"
     summary = "sessile-drop contact angle from the cap's height and base"
     Config = ContactAngleConfig
+    optional = ("contact_angle_deg",)
 
 
     def measure(self, sim) -> tuple[float, float, float]:
@@ -56,8 +57,7 @@ class ContactAngleCheck(Physics):
     def diagnostics(self, sim):
         expected = self.config.expected
         if expected is None:
-            st = sim.physics.get("surface_tension")
-            expected = getattr(getattr(st, "config", None), "contact_angle", None)
+            expected = sim.shared.get("contact_angle_deg")  # the angle surface tension imposes
         theta, theta_w, _ = self.measure(sim)
         ref = float("nan") if expected is None else expected
         return {"contact_angle_deg": {"value": theta, "reference": ref, "error": abs(theta - ref),

@@ -35,6 +35,7 @@ class ImpactSpreading(Physics):
     section = "analysis"
     summary = "spreading factor and height of a drop hitting a wall"
     Config = ImpactSpreadingConfig
+    optional = ("contact_angle_deg",)
 
     def setup(self, sim):
         self.k = self.phase_index(sim, self.config.phase)
@@ -67,8 +68,7 @@ class ImpactSpreading(Physics):
         props = sim.scene.phases[c.phase]
         rho, sigma, mu = props["rho0"], props.get("sigma") or float("nan"), props.get("mu") or float("nan")
         we, re = rho * c.speed ** 2 * c.diameter / sigma, rho * c.speed * c.diameter / mu
-        theta = math.radians(getattr(getattr(sim.physics.get("surface_tension"), "config", None),
-                                     "contact_angle", None) or 90.0)
+        theta = math.radians(sim.shared.get("contact_angle_deg") or 90.0)
         pf = math.sqrt((we + 12.0) / (3.0 * (1.0 - math.cos(theta)) + 4.0 * we / math.sqrt(re)))
         i = int(np.argmax(self.beta))
         nan = float("nan")

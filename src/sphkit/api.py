@@ -163,8 +163,10 @@ class Physics:
     phase_properties: ClassVar[dict[str, PhaseProperty]] = {}
     #: per-phase constants (sim.phases) or run values (sim.shared) this physics sets at setup
     provides: ClassVar[tuple[str, ...]] = ()
-    #: per-phase constants or run values it reads outside its pair terms
+    #: per-phase constants or run values it reads outside its pair terms (checked at plan)
     requires: ClassVar[tuple[str, ...]] = ()
+    #: run values (sim.shared) it reads if some active physics provides them
+    optional: ClassVar[tuple[str, ...]] = ()
 
     def __init__(self, config: PluginConfig):
         self.config = config

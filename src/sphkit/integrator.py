@@ -5,26 +5,14 @@ import numpy as np
 from numba import njit, prange
 
 
-@njit(parallel=True, cache=True)
-def _axpy_mobile(out, base, rate, dt, mobile):
-    """out = base + dt * rate on mobile particles (rows); fixed particles keep base."""
-    n = out.shape[0]
-    for i in prange(n):
-        if mobile[i]:
-            for k in range(out.shape[1]):
-                out[i, k] = base[i, k] + dt * rate[i, k]
-        else:
-            for k in range(out.shape[1]):
-                out[i, k] = base[i, k]
-
-
-@njit(parallel=True, cache=True)
+@njit(cache=True)
 def speed_check(u, rho, mobile):
-    """Largest speed of mobile particles, and whether u and rho are finite (rho > 0) everywhere."""
+    """Largest speed of mobile particles, and whether u and rho are finite (rho > 0) everywhere.
+    Serial: a reduction this cheap is not worth a parallel region (see docs/benchmarks.md)."""
     n, dim = u.shape
     v2max = 0.0
     bad = 0
-    for i in prange(n):
+    for i in range(n):
         s = 0.0
         for a in range(dim):
             s += u[i, a] * u[i, a]
@@ -46,6 +34,8 @@ class Midpoint:
     def __init__(self, particles):
         self.particles = particles
         self.saved: dict[str, np.ndarray] = {}
+        self._update_fn = None
+        self._names: tuple = ()
 
     def begin_step(self, sim) -> None:
         """Rates at time n are needed for dt and the predictor."""
@@ -61,10 +51,17 @@ class Midpoint:
             buf[...] = a
 
     def _update(self, dt: float) -> None:
+        """f = f(n) + dt rate for every integrated field in one generated parallel loop."""
         P = self.particles
-        mobile = P["mobile"]
-        for name, rate in P.rates.items():
-            _axpy_mobile(_rows(P[name]), _rows(self.saved[name]), _rows(rate), dt, mobile)
+        names = tuple(P.rates)
+        if names != self._names:
+            from .loops import integrator_update
+            self._update_fn = integrator_update([(n, _rows(P[n]).shape[1]) for n in names])
+            self._names = names
+        arrays = []
+        for n in names:
+            arrays += [_rows(P[n]), _rows(self.saved[n]), _rows(P.rate(n))]
+        self._update_fn(dt, P["mobile"], *arrays)
 
     def step(self, sim, dt: float) -> None:
         """Advance sim by dt; rates at time n must already be evaluated."""

@@ -188,11 +188,11 @@ def _refresh_pairs(x, lo, hi, periodic, offsets, idx, rij, r, w, f, kind, h, npa
     _refresh_kernel(r, w, f, npairs, kind, x.shape[1], h)
 
 
-@njit(parallel=True, cache=True)
+@njit(cache=True)
 def _max_displacement(x, x_ref, lo, hi, periodic):
     n, dim = x.shape
     m2 = 0.0
-    for i in prange(n):
+    for i in range(n):
         s = 0.0
         for a in range(dim):
             d = _min_image(x[i, a] - x_ref[i, a], hi[a] - lo[a], periodic[a])

@@ -93,8 +93,23 @@ def field_widths(fields: dict[str, Field], dim: int):
     return width
 
 
+def providers(offers: dict[str, Offer], scene: Scene) -> dict[str, list[str]]:
+    """Field or constant name -> the installed physics that declare or provide it."""
+    out: dict[str, list[str]] = {}
+    for name, offer in offers.items():
+        try:
+            inst = offer.cls(offer.cls.Config())
+            names = [f.name for f in inst.fields(scene)] + list(offer.cls.provides)
+        except Exception:  # a physics that needs its section filled in: no hint from it
+            continue
+        for n in names:
+            out.setdefault(n, []).append(name)
+    return out
+
+
 def check_contracts(physics: list[Physics], scene: Scene, fields: dict[str, Field],
-                    phase_constants: set[str], dim: int, kernel: int, periodic) -> list:
+                    phase_constants: set[str], dim: int, kernel: int, periodic,
+                    hints: dict[str, list[str]] | None = None) -> list:
     """Every name a plugin reads is provided by someone, every field it writes is its own.
     Returns the pass layout (label, terms); raises ValueError naming the plugin otherwise."""
     core = {f.name for f in CORE_FIELDS}
@@ -115,7 +130,7 @@ def check_contracts(physics: list[Physics], scene: Scene, fields: dict[str, Fiel
             if not w.startswith("rate:") and w not in own[b.plugin]:
                 raise ValueError(f"physics.{b.plugin}: pair term {b.term.name!r} writes {w!r}, a field "
                                  "it does not declare in fields(); a plugin writes only its own fields")
-    ns = Namespace(fields, {n for n, f in fields.items() if f.integrated}, provided)
+    ns = Namespace(fields, {n for n, f in fields.items() if f.integrated}, provided, hints or {})
     _, layout = build_loops(bound, ns, field_widths(fields, dim), dim, kernel, periodic, compile=False)
     return [(label, [u.bound.label for u in group]) for label, group in layout]
 
@@ -184,7 +199,8 @@ def make_plan(case, offers: dict[str, Offer]) -> Plan:
     phase_constants = {k for props in scene.phases.values() for k in props}
     periodic = tuple(case.domain.periodic or [False] * case.dimension)
     passes = check_contracts([a.declared for a in active], scene, all_fields, phase_constants,
-                             case.dimension, kernel_id(case.resolution.kernel), periodic)
+                             case.dimension, kernel_id(case.resolution.kernel), periodic,
+                             providers(offers, scene))
     return Plan(case, scene, layout, decisions, active, list(fields.values()), dt, passes)
 
 

@@ -7,7 +7,7 @@ import types
 import numpy as np
 import pluggy
 
-from . import hookspecs
+from . import hookspecs, threads
 from .integrator import Midpoint, speed_check
 from .kernels import SUPPORT_RADIUS, kernel_id
 from .loops import Loops, build_loops
@@ -87,6 +87,7 @@ class Simulation:
         self.grid = self._grid(SUPPORT_RADIUS * self.h + skin)
         self.nbrs = NeighborList(self.dim, self.kernel, self.h, self.grid, skin=skin)
         self.next_id = n
+        self.threads = threads.apply(n)
         self.integrator = Midpoint(P)
         self.timers = {"neighbors": 0.0, **{p.name: 0.0 for p in plan.physics}}
         # each simulation has its own instances: state on a physics belongs to one run

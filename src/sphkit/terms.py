@@ -167,10 +167,12 @@ class Source:
 class Namespace:
     """What a term may read: the run's fields, rates, per-phase constants and its own args."""
 
-    def __init__(self, fields: dict[str, Any], integrated: set[str], phase_constants: set[str]):
+    def __init__(self, fields: dict[str, Any], integrated: set[str], phase_constants: set[str],
+                 providers: dict[str, list[str]] | None = None):
         self.fields = fields
         self.integrated = integrated
         self.phase_constants = phase_constants
+        self.providers = providers or {}
 
     def resolve(self, bound: BoundTerm, name: str, in_finish: bool) -> Source:
         t = bound.term
@@ -192,9 +194,14 @@ class Namespace:
             return Source("phase", name)
         fn = t.finish if in_finish else t.pair
         where = "finish" if in_finish else "pair function"
-        hint = ""
-        if name.startswith("rate_"):
-            hint = f"; {name[5:]!r} is not an integrated field of this run"
+        key = name[5:] if name.startswith("rate_") else name
+        who = [p for p in self.providers.get(key, []) if p != bound.plugin]
+        if who:
+            raise ValueError(
+                f"physics.{bound.plugin}: pair term {t.name!r} needs {key!r}, which physics "
+                f"{' or '.join(who)} provides, but it is not active in this case; enable it "
+                f"(physics.{who[0]}.enabled: true) or disable {bound.plugin}")
+        hint = f"; {key!r} is not an integrated field of this run" if name.startswith("rate_") else ""
         raise ValueError(
             f"physics.{bound.plugin}: pair term {t.name!r} ({where} {fn.py_func.__name__}) reads "
             f"{name!r}, which is not a pair quantity, a particle field of this run, a per-phase "

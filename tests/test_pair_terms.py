@@ -1,0 +1,154 @@
+"""Pair terms: a user's term runs inside the generated loop; walls are not a phase; plugin
+state survives reorders and a resize."""
+import re
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conftest import ROOT, case_from, run_case_file, run_raw
+from sphkit.api import Field, PairTerm, Physics, hookimpl
+from sphkit.kernels import evaluate
+from sphkit.simulation import Simulation
+
+
+def readme_plugin() -> str:
+    text = (ROOT / "README.md").read_text()
+    section = text[text.index("### Writing a plugin"):]
+    return re.search(r"```python\n(.*?)```", section, re.S).group(1)
+
+
+def periodic_box(n=12):
+    return {
+        "name": "push_box", "dimension": 2,
+        "domain": {"lo": [0, 0], "hi": [1, 1], "periodic": [True, True]},
+        "resolution": {"nx": n, "kernel": "cubic_spline"},
+        "phases": {"fluid": {"rho0": 1.0, "sound_speed": 10.0}},
+        "bodies": [{"shape": "box", "lo": [0, 0], "hi": [1, 1], "phase": "fluid"}],
+        "plugins": ["push_plugin.py"],
+        "physics": {"push": {"acceleration": 3.0}},
+        "time": {"t_end": 0.05},
+        "output": {"snapshots": 1, "pictures": 0},
+    }
+
+
+def test_readme_plugin_runs_inside_the_generated_loop(tmp_path):
+    """The README's example, word for word: its term joins the momentum pass, and every
+    particle of a uniform periodic lattice gains a t rho_SPH/rho, with rho_SPH the kernel
+    density summed here by brute force (5e-5 below rho on this lattice, so a term that dropped
+    the self contribution or a neighbour would fail)."""
+    (tmp_path / "push_plugin.py").write_text(readme_plugin())
+    raw = periodic_box()
+    plan = case_from(raw, base_dir=tmp_path)
+    passes = dict(plan.passes)
+    assert "push.push" in passes["rates#1"] and "momentum.pressure_viscosity" in passes["rates#1"]
+    res = run_raw(raw, tmp_path / "out", base_dir=tmp_path)
+    P = res.sim.particles
+    x, h, dx = P["x"], res.sim.h, 1.0 / 12
+    d = x[:, None, :] - x[None, :, :]
+    d -= np.round(d)  # minimum image in the unit box
+    w, _ = evaluate(np.linalg.norm(d, axis=2), "cubic_spline", 2, h)
+    rho_sph = (w * P["m"][None, :]).sum(axis=1)
+    assert abs(rho_sph.mean() - 1.0) > 1e-5  # the lattice sum is not exactly rho0 (rtol below: 1e-9)
+    expected = 3.0 * 0.05 * rho_sph / P["rho"]
+    assert np.allclose(P["u"][:, 0], expected, rtol=1e-9)
+    assert np.allclose(P["u"][:, 1], 0.0, atol=1e-12)
+
+
+@pytest.mark.parametrize("no_slip", [False, True])
+def test_wall_label_does_not_change_the_physics(tmp_path, no_slip):
+    """A two-phase sessile drop with its walls labelled liquid, then gas: the same particle
+    state to round-off (before, gas at a liquid-labelled wall took 2 mu_g mu_l/(mu_g + mu_l)
+    ~ 2 mu_g, and a liquid at a gas-labelled wall ~ 2 mu_g: practically free slip)."""
+    common = ["resolution.dx=1e-4", "time.max_steps=40", f"physics.walls.no_slip={str(no_slip).lower()}"]
+    runs = []
+    for label in ("liquid", "gas"):
+        res = run_case_file("sessile_drop.yaml", tmp_path / label, *common,
+                            f"bodies.2.phase={label}", f"bodies.3.phase={label}")
+        P = res.sim.particles
+        order = np.argsort(P["id"])
+        fluid = P["mobile"][order] == 1  # a wall's own rho is its label's rho0, used by nothing
+        runs.append({k: P[k][order][fluid].copy() for k in ("x", "u", "rho", "p")})
+    a, b = runs
+    assert np.abs(a["u"]).max() > 1e-4  # the drop moves
+    for k in a:
+        scale = np.abs(a[k]).max()
+        assert np.abs(a[k] - b[k]).max() <= 1e-9 * scale, k
+
+
+MEMORY = textwrap.dedent('''
+    import numpy as np
+    from numba import njit
+    from sphkit.api import Field, PairTerm, Physics, hookimpl
+
+    @njit(inline="always")
+    def weighted(a, b, w, memory):
+        return w * memory[b]
+
+    @njit(inline="always")
+    def store(a, acc, neighbour_memory):
+        neighbour_memory[a] = acc[0]
+
+    class Memory(Physics):
+        """Keeps per-particle memory (2 id + 1) and a pair sum of its neighbours' memory;
+        removes every particle with id % 7 == 3 at step 5 and puts new ones in their place."""
+        name, stage = "memory", "topology"
+
+        @classmethod
+        def needed(cls, scene, config):
+            return True, "test"
+
+        def fields(self, scene):
+            return [Field("memory", default=-1.0), Field("neighbour_memory")]
+
+        def setup(self, sim):
+            P = sim.particles
+            P["memory"][:] = 2 * P["id"] + 1
+            sim.reorder_every = 3
+
+        def pair_terms(self, scene):
+            return [PairTerm("neighbour_sum", "fluid-fluid", pair=weighted, sums=1, finish=store,
+                             writes=("neighbour_memory",))]
+
+        def after_step(self, sim):
+            if sim.step != 5:
+                return
+            P = sim.particles
+            gone = P["id"] % 7 == 3
+            new = {k: P[k][gone].copy() for k in ("x", "u", "m", "rho", "phase", "mobile")}
+            self.new_ids = sim.resize(~gone, new)
+
+    @hookimpl
+    def sphkit_physics():
+        return [Memory]
+''')
+
+
+def test_plugin_state_follows_reorders_and_a_resize(tmp_path):
+    (tmp_path / "memory_plugin.py").write_text(MEMORY)
+    raw = periodic_box(10)
+    raw["plugins"] = ["memory_plugin.py"]
+    raw["physics"] = {}
+    raw["bodies"][0]["velocity"] = ["0.3*sin(2*pi*y)", "0.2*cos(2*pi*x)"]  # particles move, cells change
+    raw["time"] = {"t_end": 1.0, "max_steps": 30}
+    plan = case_from(raw, base_dir=tmp_path)
+    sim = Simulation(plan)
+    sim.setup()
+    n0 = sim.particles.n
+    while sim.step < 30:
+        assert sim.advance(1.0)
+    P = sim.particles
+    new_ids = sim.physics["memory"].new_ids
+    assert P.n == n0 and len(new_ids) == np.sum(np.arange(n0) % 7 == 3)
+    assert len(set(P["id"].tolist())) == P.n and new_ids.min() >= n0
+    old = P["id"] < n0
+    assert np.array_equal(P["memory"][old], 2.0 * P["id"][old] + 1)
+    assert np.all(P["memory"][~old] == -1.0)
+    sim.evaluate()  # the generated pass against a brute-force sum over the current state
+    x = P["x"]
+    d = x[:, None, :] - x[None, :, :]
+    d -= np.round(d)
+    w, _ = evaluate(np.linalg.norm(d, axis=2), "cubic_spline", 2, sim.h)
+    np.fill_diagonal(w, 0.0)
+    assert np.allclose(P["neighbour_memory"], w @ P["memory"], rtol=1e-12)
