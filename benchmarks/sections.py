@@ -163,7 +163,24 @@ def dam_break(ctx: Context) -> dict:
         rows.append({"code": "pysph", "particles": n, "steps": files[-1]["count"],
                      "t_reached_T": float(T[-1]), "status": status, "run_s": run_s,
                      "front_mean_err": mean, "front_max_err": mx})
+    # the first span, T = 2.2: PySPH --tf 0.5 (a = 1 m), sphkit t_end = 0.1907 s (a = 0.146 m)
+    t_short = 0.5 * np.sqrt(2 * 9.81 / 1.0) / t_scale
+    s = ctx.sphkit("dam_break.yaml", _fresh(ctx.work / "db_short"), f"resolution.dx={0.03 * a}",
+                   f"time.t_end={t_short}", "output.pictures=0", "output.snapshots=1")
+    rows.append({"code": "sphkit", "span": "T <= 2.2", "particles": s["particles"], "steps": s["steps"],
+                 "t_reached_T": s["t_end"] * t_scale, "status": s["status"],
+                 "run_s": s["loop_s"], "front_mean_err": None, "front_max_err": None})
+    if ctx.pysph:
+        out = _fresh(ctx.work / "pysph_db_short")
+        r = ctx.pysph("dam_break_2d", out, "--openmp", "--tf", "0.5")
+        files = r["files"]
+        n = sum(len(v["x"]) for v in files[-1]["arrays"].values())
+        rows.append({"code": "pysph", "span": "T <= 2.2", "particles": n, "steps": files[-1]["count"],
+                     "t_reached_T": files[-1]["t"] * np.sqrt(2 * 9.81 / 1.0),
+                     "status": "completed" if r["completed"] else "stopped early", "run_s": r["run_s"],
+                     "front_mean_err": None, "front_max_err": None})
     for r in rows:
+        r.setdefault("span", "whole run")
         r["particle_steps_per_s"] = r["particles"] * r["steps"] / r["run_s"] if r["run_s"] else None
         r["T_per_wall_s"] = r["t_reached_T"] / r["run_s"] if r["run_s"] else None
         print(r, flush=True)
@@ -184,14 +201,24 @@ def dam_break(ctx: Context) -> dict:
              "sphkit: `cases/dam_break.yaml` (a = 0.146 m) run to the same T = t√(2g/a) = 11.1 as "
              "PySPH's `dam_break_2d` (a = 1 m, tf = 2.5 s, WCSPH, `--openmp`). Front Z = max x of the "
              "fluid + dx/2 for both; errors against the seven measured points with T ≤ 3. Run "
-             "times exclude compilation.", "",
-             "| code | particles | steps | reached T | status | run s | particle-steps/s | T per wall s | front mean err | front max err |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "times exclude compilation (sphkit: the loop time of summary.json for the short span). "
+             "The second span stops both at T = 2.2 (PySPH `--tf 0.5`, sphkit `time.t_end=0.1907`).", "",
+             "| code | span | particles | steps | reached T | status | run s | particle-steps/s | T per wall s | front mean err | front max err |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         pss = f"{r['particle_steps_per_s']:.3g}" if r["particle_steps_per_s"] else "–"
         rs = f"{r['run_s']:.1f}" if r["run_s"] else "–"
-        lines.append(f"| {r['code']} | {r['particles']} | {r['steps']} | {r['t_reached_T']:.2f} | {r['status']} | "
-                     f"{rs} | {pss} | {r['T_per_wall_s']:.3f} | {r['front_mean_err']:.3f} | {r['front_max_err']:.3f} |")
+        fm = f"{r['front_mean_err']:.3f}" if r["front_mean_err"] is not None else "–"
+        fx = f"{r['front_max_err']:.3f}" if r["front_max_err"] is not None else "–"
+        lines.append(f"| {r['code']} | {r['span']} | {r['particles']} | {r['steps']} | {r['t_reached_T']:.2f} | "
+                     f"{r['status']} | {rs} | {pss} | {r['T_per_wall_s']:.3f} | {fm} | {fx} |")
+    spans = {}
+    for r in rows:
+        spans.setdefault(r["span"], {})[r["code"]] = r["T_per_wall_s"]
+    ratios = [f"{span}: {v['sphkit'] / v['pysph']:.2f}" for span, v in spans.items() if len(v) == 2]
+    if ratios:
+        lines += ["", "Simulated T per wall second, sphkit / PySPH (above 1: sphkit faster): "
+                  + "; ".join(ratios) + "."]
     lines += ["", "![front position](benchmarks_dam_break.png)", ""]
     return {"rows": rows, "markdown": "\n".join(lines)}
 

@@ -7,10 +7,12 @@ process (numba cache warm), read from summary.json as particle-steps per second 
 loop (first step, which loads the kernels, excluded). The competitor is a Python busy loop
 started before the run and killed after it. Settings:
 
-* `2 threads` — numba's OpenMP layer as it comes (threads spin a while after each region);
+* `2 threads` — numba's OpenMP layer as it comes;
+* `2 threads, active` — OMP_WAIT_POLICY=ACTIVE (threads spin after each region);
 * `2 threads, passive` — OMP_WAIT_POLICY=PASSIVE (threads sleep at once after a region);
 * `1 thread` — NUMBA_NUM_THREADS=1;
-* `auto` — what sphkit chooses by itself (sphkit.threads).
+* `auto` — what sphkit chooses by itself: sphkit.threads.Tuner, which times the steps and
+  probes the other thread count every 2 s.
 """
 from __future__ import annotations
 
@@ -25,7 +27,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 SIZES = {"a/20": 0.0073, "a/33": 0.00438, "a/66": 0.00219, "a/120": 0.0012167}
 SETTINGS = {
-    "2 threads": {"SPHKIT_THREADS": "2", "OMP_WAIT_POLICY": "ACTIVE"},
+    "2 threads": {"SPHKIT_THREADS": "2"},
+    "2 threads, active": {"SPHKIT_THREADS": "2", "OMP_WAIT_POLICY": "ACTIVE"},
     "2 threads, passive": {"SPHKIT_THREADS": "2", "OMP_WAIT_POLICY": "PASSIVE"},
     "1 thread": {"SPHKIT_THREADS": "1"},
     "auto": {},

@@ -60,3 +60,21 @@ def test_support_is_two_h():
 def test_unknown_kernel_named_in_error():
     with pytest.raises(ValueError, match="wendland_c2"):
         evaluate(np.array([0.1]), "gaussian", 2, H)
+
+
+@pytest.mark.parametrize("kind", [0, 1, 2])
+@pytest.mark.parametrize("dim", [1, 2, 3])
+def test_pair_form_of_the_kernel_matches_to_round_off(kind, dim):
+    """The generated loops' kernel (normalisation and 1/h hoisted, fewer divisions) gives
+    the reference W and F to 1e-13 of their scale, and zero beyond the support."""
+    from sphkit.kernels import sigma, w_and_f, w_and_f_pair
+    h = 0.013
+    s = sigma(kind, dim, h)
+    w_scale = abs(w_and_f(0.0, kind, dim, h)[0])
+    f_scale = abs(w_and_f(0.5 * h, kind, dim, h)[1])
+    for r in np.linspace(1e-3 * h, 2.2 * h, 301):
+        w_ref, f_ref = w_and_f(r, kind, dim, h)
+        w, f = w_and_f_pair(r, kind, dim, s, 1.0 / h)
+        assert abs(w - w_ref) <= 1e-13 * w_scale and abs(f - f_ref) <= 1e-13 * f_scale * max(1.0, h / r)
+        if r >= 2 * h:
+            assert w == 0.0 and f == 0.0

@@ -152,3 +152,17 @@ def test_plugin_state_follows_reorders_and_a_resize(tmp_path):
     w, _ = evaluate(np.linalg.norm(d, axis=2), "cubic_spline", 2, sim.h)
     np.fill_diagonal(w, 0.0)
     assert np.allclose(P["neighbour_memory"], w @ P["memory"], rtol=1e-12)
+
+
+def test_state_does_not_depend_on_the_thread_count(tmp_path, monkeypatch):
+    """Every pass gathers a particle's sums on one thread in a fixed order, so the thread
+    tuner may switch freely: one and two threads give the same bits."""
+    states = []
+    for n in ("1", "2"):
+        monkeypatch.setenv("SPHKIT_THREADS", n)
+        res = run_case_file("drop_in_gas_rest.yaml", tmp_path / n, "resolution.nx=20", "time.max_steps=30")
+        assert res.summary["threads"] == min(int(n), res.summary["threads"] if n == "1" else 2)
+        P = res.sim.particles
+        order = np.argsort(P["id"])
+        states.append(np.hstack([P["x"][order], P["u"][order], P["rho"][order, None]]))
+    assert np.array_equal(states[0], states[1])

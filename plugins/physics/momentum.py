@@ -60,10 +60,10 @@ class MomentumConfig(PluginConfig):
 
 
 @njit(inline="always")
-def artificial_viscosity(udotr, r, alpha, h, eta2, c_ab, rho_ab):
-    """Monaghan's Pi_ab on approach (u_ab . r_ab < 0), else 0."""
+def artificial_viscosity(udotr, inv_d, alpha, h, c_ab, rho_ab):
+    """Monaghan's Pi_ab on approach (u_ab . r_ab < 0), else 0; inv_d = 1/(r^2 + eta)."""
     if alpha > 0.0 and udotr < 0.0:
-        return -alpha * c_ab * (h * udotr / (r * r + eta2)) / rho_ab
+        return -alpha * c_ab * (h * udotr * inv_d) / rho_ab
     return 0.0
 
 
@@ -76,23 +76,26 @@ def accelerations(fp, visc, a, b, rx, ry, rz, dim, u, ub):
 
 
 @njit(inline="always")
-def single_phase_pressure(form, pa, pb, rho_a, rho_b):
-    """P_ab: the seed's (p_a + p_b)/(rho_a rho_b), Monaghan's, or tensile-instability control."""
+def single_phase_pressure(form, pa, pb, rho_a, rho_b, inv_rr):
+    """P_ab: the seed's (p_a + p_b)/(rho_a rho_b), Monaghan's, or tensile-instability control
+    (inv_rr = 1/(rho_a rho_b): the loops are bound by division throughput)."""
     if form == 1:
         return pa / (rho_a * rho_a) + pb / (rho_b * rho_b)
     if form == 2 and pa < 0.0:
-        return (pb - pa) / (rho_a * rho_b)
-    return (pa + pb) / (rho_a * rho_b)
+        return (pb - pa) * inv_rr
+    return (pa + pb) * inv_rr
 
 
 @njit(inline="always")
 def single_phase(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, form, alpha, eta2):
     ka, kb = phase[a], phase[b]
-    pab = single_phase_pressure(form, p[a], p[b], rho[a], rho[b])
-    udotr = dot_diff(u, a, b, rx, ry, rz, dim)
-    pi_ab = artificial_viscosity(udotr, r, alpha, h, eta2, 0.5 * (c[ka] + c[kb]), 0.5 * (rho[a] + rho[b]))
+    inv_rr = 1.0 / (rho[a] * rho[b])
     r2 = r * r
-    visc = m[b] * (mu[ka] + mu[kb]) * f * r2 / (rho[a] * rho[b] * (r2 + eta2))
+    inv_d = 1.0 / (r2 + eta2)
+    pab = single_phase_pressure(form, p[a], p[b], rho[a], rho[b], inv_rr)
+    udotr = dot_diff(u, a, b, rx, ry, rz, dim)
+    pi_ab = artificial_viscosity(udotr, inv_d, alpha, h, 0.5 * (c[ka] + c[kb]), 0.5 * (rho[a] + rho[b]))
+    visc = m[b] * (mu[ka] + mu[kb]) * f * r2 * inv_rr * inv_d
     return accelerations(-m[b] * (pab + pi_ab) * f, visc, a, b, rx, ry, rz, dim, u, u)
 
 
@@ -104,11 +107,13 @@ def single_phase_wall(a, b, r, f, rx, ry, rz, dim, h, u, u_bc, m, rho, p, phase,
     ka = phase[a]
     rho_w = rho_wall[b, ka]
     m_w = rho0[ka] * V_wall[b]
-    pab = single_phase_pressure(form, p[a], p[b], rho[a], rho_w)
-    udotr = dot_diff(u, a, b, rx, ry, rz, dim)
-    pi_ab = artificial_viscosity(udotr, r, alpha, h, eta2, c[ka], 0.5 * (rho[a] + rho_w))
+    inv_rr = 1.0 / (rho[a] * rho_w)
     r2 = r * r
-    visc = m_w * (2.0 * mu[ka]) * f * r2 / (rho[a] * rho_w * (r2 + eta2))
+    inv_d = 1.0 / (r2 + eta2)
+    pab = single_phase_pressure(form, p[a], p[b], rho[a], rho_w, inv_rr)
+    udotr = dot_diff(u, a, b, rx, ry, rz, dim)
+    pi_ab = artificial_viscosity(udotr, inv_d, alpha, h, c[ka], 0.5 * (rho[a] + rho_w))
+    visc = m_w * (2.0 * mu[ka]) * f * r2 * inv_rr * inv_d
     return accelerations(-m_w * (pab + pi_ab) * f, visc, a, b, rx, ry, rz, dim, u, u_bc)
 
 
@@ -122,7 +127,8 @@ def hu_adams(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, alpha, 
     if kb != ka:
         pab += p_int
     udotr = dot_diff(u, a, b, rx, ry, rz, dim)
-    pi_ab = artificial_viscosity(udotr, r, alpha, h, eta2, 0.5 * (c[ka] + c[kb]), 0.5 * (rho[a] + rho[b]))
+    pi_ab = artificial_viscosity(udotr, 1.0 / (r * r + eta2), alpha, h, 0.5 * (c[ka] + c[kb]),
+                                 0.5 * (rho[a] + rho[b]))
     mab = mu[ka] + mu[kb]
     eta_ab = 2.0 * mu[ka] * mu[kb] / mab if mab > 0.0 else 0.0
     fp = -(vv / m[a] * pab + m[b] * pi_ab) * f
@@ -145,7 +151,7 @@ def hu_adams_wall(a, b, r, f, rx, ry, rz, dim, h, u, u_bc, m, rho, p, phase, mu,
     else:
         pab = 0.5 * (p[a] + p[b])
     udotr = dot_diff(u, a, b, rx, ry, rz, dim)
-    pi_ab = artificial_viscosity(udotr, r, alpha, h, eta2, c[ka], 0.5 * (rho[a] + rho_w))
+    pi_ab = artificial_viscosity(udotr, 1.0 / (r * r + eta2), alpha, h, c[ka], 0.5 * (rho[a] + rho_w))
     fp = -(vv / m[a] * pab + m_w * pi_ab) * f
     return accelerations(fp, vv / m[a] * mu[ka] * f, a, b, rx, ry, rz, dim, u, u_bc)
 

@@ -74,6 +74,42 @@ def w_and_f(r: float, kind: int, dim: int, h: float) -> tuple[float, float]:
     return w, dwdq / (h * r)
 
 
+@njit(inline="always")
+def w_and_f_pair(r: float, kind: int, dim: int, s: float, inv_h: float) -> tuple[float, float]:
+    """W and F = W'(r)/r for the generated pair loops, with the normalisation s = _sigma(kind,
+    dim, h) and 1/h computed once per pass: the same values as `w_and_f` to round-off with
+    fewer divisions per pair (none for Wendland C2 and the cubic spline's inner core, where
+    F = s P(q) / h^2; one in the rest). The loops are bound by division throughput, so this
+    matters (docs/benchmarks.md)."""
+    q = r * inv_h
+    if q >= 2.0:
+        return 0.0, 0.0
+    ih2 = inv_h * inv_h
+    if kind == WENDLAND_C2:
+        t = 1.0 - 0.5 * q
+        if dim == 1:
+            return s * t * t * t * (1.5 * q + 1.0), -3.0 * s * t * t * ih2
+        t3 = t * t * t
+        return s * t3 * t * (2.0 * q + 1.0), -5.0 * s * t3 * ih2
+    if kind == CUBIC_SPLINE:
+        if q < 1.0:
+            return s * (1.0 - 1.5 * q * q + 0.75 * q * q * q), s * (-3.0 + 2.25 * q) * ih2
+        t = 2.0 - q
+        return 0.25 * s * t * t * t, -0.75 * s * t * t * inv_h / r
+    if r < 1e-12 / inv_h:
+        return s * (q * q * q - 6.0 * q + 6.0), 0.0
+    if q < 1.0:
+        return s * (q * q * q - 6.0 * q + 6.0), s * (3.0 * q * q - 6.0) * inv_h / r
+    t = 2.0 - q
+    return s * t * t * t, -3.0 * s * t * t * inv_h / r
+
+
+@njit(cache=True)
+def sigma(kind: int, dim: int, h: float) -> float:
+    """The kernel's normalisation constant (for w_and_f_pair)."""
+    return _sigma(kind, dim, h)
+
+
 @njit(cache=True)
 def w_self(kind: int, dim: int, h: float) -> float:
     """W(0): the self contribution in a density summation."""

@@ -205,7 +205,7 @@ def generate(uses: list[TermUse], dim: int, kernel: int, periodic: tuple[bool, .
             out.append(f"{i2}if r2 >= support2:")
             out.append(f"{i3}continue")
             out.append(f"{i2}r = np.sqrt(r2)")
-            out.append(f"{i2}w, f = w_and_f(r, {kernel}, {dim}, h)")
+            out.append(f"{i2}w, f = w_and_f_pair(r, {kernel}, {dim}, sk, inv_h)")
             fluid_terms = by_kind.get("fluid", [])
             same = by_kind.get("same", [])
             other = by_kind.get("other", [])
@@ -257,6 +257,8 @@ def generate(uses: list[TermUse], dim: int, kernel: int, periodic: tuple[bool, .
     wall_block = side_block("wall", I3)
     # a pass with no pairs (an equation of state) is too cheap for a parallel region
     parallel = any(u.bound.term.neighbours is not None for u in uses)
+    body.append(f"{I1}sk = sigma({kernel}, {dim}, h)")
+    body.append(f"{I1}inv_h = 1.0 / h")
     body.append(f"{I1}for a in {'prange' if parallel else 'range'}(n):")
     for nm in all_accs:
         body.append(f"{I2}{nm} = 0.0")
@@ -276,7 +278,7 @@ def generate(uses: list[TermUse], dim: int, kernel: int, periodic: tuple[bool, .
     lines.append("# terms: " + ", ".join(u.bound.label for u in uses))
     lines.append("import numpy as np")
     lines.append("from numba import njit, prange")
-    lines.append("from sphkit.kernels import w_and_f")
+    lines.append("from sphkit.kernels import sigma, w_and_f_pair")
     for (mod, qual), al in sorted(imports.items(), key=lambda kv: kv[1]):
         lines.append(f"from {mod} import {qual} as {al}")
     lines.append("")

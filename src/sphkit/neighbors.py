@@ -308,13 +308,17 @@ class NeighborList:
                       self._cell_of, self._counts, self._starts, self._order)
         return self._order
 
+    def needs_rebuild(self, x: np.ndarray) -> bool:
+        """Whether the list is stale for positions x (a particle moved more than skin/2)."""
+        g = self.grid
+        return (self._x_ref is None or self._x_ref.shape != x.shape or self.skin <= 0.0
+                or _max_displacement(x, self._x_ref, g.lo, g.hi, g.periodic) > 0.5 * self.skin)
+
     def update(self, x: np.ndarray) -> None:
         """Make the list valid for positions x: keep the pairs, or rebuild if needed."""
-        g = self.grid
         self._x = x
         self._geometry_valid = False
-        if (self._x_ref is None or self._x_ref.shape != x.shape or self.skin <= 0.0
-                or _max_displacement(x, self._x_ref, g.lo, g.hi, g.periodic) > 0.5 * self.skin):
+        if self.needs_rebuild(x):
             self.build(x)
             return
         self.refreshes += 1

@@ -169,6 +169,7 @@ def run_plan(plan: Plan, out: Path, overwrite: bool = False, quiet: bool = False
         "kernel": case.resolution.kernel,
         "particles": int(sim.particles.n),
         "threads": int(sim.threads),
+        "thread_switches": int(sim.tuner.switches),
         "fluid_particles": int(plan.scene.n_fluid),
         "steps": int(sim.step),
         "t_end": float(sim.t),

@@ -87,7 +87,7 @@ class Simulation:
         self.grid = self._grid(SUPPORT_RADIUS * self.h + skin)
         self.nbrs = NeighborList(self.dim, self.kernel, self.h, self.grid, skin=skin)
         self.next_id = n
-        self.threads = threads.apply(n)
+        self.tuner = threads.Tuner()
         self.integrator = Midpoint(P)
         self.timers = {"neighbors": 0.0, **{p.name: 0.0 for p in plan.physics}}
         # each simulation has its own instances: state on a physics belongs to one run
@@ -106,7 +106,8 @@ class Simulation:
         self.dt_stable = 0.0
         self.max_speed = scene.max_speed
         self.dt_limits: dict[str, float] = {}
-        self.reorder_every = 20
+        self.reorder_every = 20  # steps between reorders, at the next rebuild
+        self._last_reorder = 0
 
     def _grid(self, radius: float) -> Grid:
         c = self.case
@@ -216,8 +217,16 @@ class Simulation:
 
     def advance(self, t_stop: float) -> bool:
         """One step, not past t_stop; False if the state became non-finite."""
-        if self.step % self.reorder_every == 0:
-            self.reorder()
+        t_start = time.perf_counter()
+        # reorder for locality only when the pair list must be rebuilt anyway (a reorder
+        # forces a rebuild: every 20 steps that was a quarter of the dam break's rebuilds)
+        if self.step - self._last_reorder >= self.reorder_every or self.step == 0:
+            t0 = time.perf_counter()
+            stale = self.nbrs.needs_rebuild(self.particles["x"])
+            self.timers["neighbors"] += time.perf_counter() - t0
+            if stale:
+                self.reorder()
+                self._last_reorder = self.step
         self.integrator.begin_step(self)
         self.dt_stable = self.time_step()
         dt = min(self.dt_stable, t_stop - self.t)
@@ -229,7 +238,12 @@ class Simulation:
         self.step += 1
         P = self.particles
         self.max_speed, finite = speed_check(P["u"], P["rho"], P["mobile"])
+        self.tuner.step_done(time.perf_counter() - t_start)
         return bool(finite)
+
+    @property
+    def threads(self) -> int:
+        return self.tuner.current
 
     def diagnostics(self) -> dict:
         out: dict = {}
