@@ -170,6 +170,13 @@ def dam_break(ctx: Context) -> dict:
     rows.append({"code": "sphkit", "span": "T <= 2.2", "particles": s["particles"], "steps": s["steps"],
                  "t_reached_T": s["t_end"] * t_scale, "status": s["status"],
                  "run_s": s["loop_s"], "front_mean_err": None, "front_max_err": None})
+    # the same span at PySPH's acoustic CFL (0.3 h/c; sphkit's default is 0.25): time.cfl = 1.2
+    s = ctx.sphkit("dam_break.yaml", _fresh(ctx.work / "db_short_cfl"), f"resolution.dx={0.03 * a}",
+                   f"time.t_end={t_short}", "output.pictures=0", "output.snapshots=1", "time.cfl=1.2")
+    rows.append({"code": "sphkit, cfl 0.3", "span": "T <= 2.2", "particles": s["particles"],
+                 "steps": s["steps"], "t_reached_T": s["t_end"] * t_scale, "status": s["status"],
+                 "run_s": s["loop_s"], "front_mean_err": s["metrics"]["front_mean_error"]["value"],
+                 "front_max_err": s["metrics"]["front_max_error"]["value"]})
     if ctx.pysph:
         out = _fresh(ctx.work / "pysph_db_short")
         r = ctx.pysph("dam_break_2d", out, "--openmp", "--tf", "0.5")

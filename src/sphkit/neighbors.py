@@ -116,10 +116,37 @@ def _neighbor_cell(c: int, off: int, n: int, periodic: int) -> int:
     return cc
 
 
+@njit(cache=True)
+def _capacity(cell_of, ncell, periodic, counts, dim, slots):
+    """Upper bound of each particle's neighbours (the population of its 3^d cells), as padded
+    CSR offsets: one scan can then store the pairs without counting them first."""
+    nx, ny, nz = ncell[0], ncell[1], ncell[2]
+    s = 0
+    for i in range(cell_of.size):
+        slots[i] = s
+        c = cell_of[i]
+        cx = c % nx
+        cy = (c // nx) % ny
+        cz = c // (nx * ny)
+        for oz in range(-1 if dim > 2 else 0, 2 if dim > 2 else 1):
+            kz = _neighbor_cell(cz, oz, nz, periodic[2])
+            if kz < 0:
+                continue
+            for oy in range(-1 if dim > 1 else 0, 2 if dim > 1 else 1):
+                ky = _neighbor_cell(cy, oy, ny, periodic[1])
+                if ky < 0:
+                    continue
+                for ox in range(-1, 2):
+                    kx = _neighbor_cell(cx, ox, nx, periodic[0])
+                    if kx >= 0:
+                        s += counts[kx + nx * (ky + ny * kz)]
+    slots[cell_of.size] = s
+    return s
+
+
 @njit(parallel=True, cache=True)
-def _scan_pairs(x, lo, hi, ncell, periodic, starts, order, cell_of, radius, fill,
-                nnb, offsets, idx):
-    """Visit the 3^d cells around each particle; count pairs (fill=False) or store them."""
+def _scan_pairs(x, lo, hi, ncell, periodic, starts, order, cell_of, radius, slots, padded, nnb):
+    """Visit the 3^d cells around each particle and store its pairs from slots[i] on."""
     n, dim = x.shape
     r2max = radius * radius
     nx, ny, nz = ncell[0], ncell[1], ncell[2]
@@ -128,8 +155,7 @@ def _scan_pairs(x, lo, hi, ncell, periodic, starts, order, cell_of, radius, fill
         cx = c % nx
         cy = (c // nx) % ny
         cz = c // (nx * ny)
-        p = offsets[i] if fill else 0
-        cnt = 0
+        p = slots[i]
         for oz in range(-1 if dim > 2 else 0, 2 if dim > 2 else 1):
             kz = _neighbor_cell(cz, oz, nz, periodic[2])
             if kz < 0:
@@ -151,15 +177,24 @@ def _scan_pairs(x, lo, hi, ncell, periodic, starts, order, cell_of, radius, fill
                         for a in range(dim):
                             d = _min_image(x[i, a] - x[j, a], hi[a] - lo[a], periodic[a])
                             r2 += d * d
-                        if r2 >= r2max:
-                            continue
-                        if not fill:
-                            cnt += 1
-                            continue
-                        idx[p] = j
-                        p += 1
-        if not fill:
-            nnb[i] = cnt
+                        if r2 < r2max:
+                            padded[p] = j
+                            p += 1
+        nnb[i] = p - slots[i]
+
+
+@njit(cache=True)
+def _compact(slots, padded, nnb, offsets, idx):
+    """Padded pairs to CSR: idx[offsets[i]:offsets[i+1]] are the neighbours of i."""
+    s = 0
+    for i in range(nnb.size):
+        offsets[i] = s
+        src = slots[i]
+        for k in range(nnb[i]):
+            idx[s + k] = padded[src + k]
+        s += nnb[i]
+    offsets[nnb.size] = s
+    return s
 
 
 @njit(parallel=True, cache=True)
@@ -201,16 +236,6 @@ def _max_displacement(x, x_ref, lo, hi, periodic):
     return np.sqrt(m2)
 
 
-@njit(cache=True)
-def _prefix(nnb, offsets):
-    s = 0
-    for i in range(nnb.size):
-        offsets[i] = s
-        s += nnb[i]
-    offsets[nnb.size] = s
-    return s
-
-
 @dataclass
 class NeighborList:
     """Pairs (a, b) within the support, grouped by a (CSR).
@@ -242,6 +267,8 @@ class NeighborList:
     _starts: np.ndarray = field(default=None, repr=False)
     _order: np.ndarray = field(default=None, repr=False)
     _nnb: np.ndarray = field(default=None, repr=False)
+    _slots: np.ndarray = field(default=None, repr=False)
+    _padded: np.ndarray = field(default=None, repr=False)
 
     @property
     def support(self) -> float:
@@ -334,15 +361,18 @@ class NeighborList:
         """Rebuild the pair list for positions x (n, dim)."""
         self.sort_order(x)
         g = self.grid
-        if self.idx is None:
-            self._allocate_pairs(16)
-        _scan_pairs(x, g.lo, g.hi, g.ncell, g.periodic, self._starts, self._order,
-                    self._cell_of, self.radius, False, self._nnb, self.offsets, self.idx)
-        total = _prefix(self._nnb, self.offsets)
-        if self.idx.size < total:
+        n = x.shape[0]
+        if self._slots is None or self._slots.size != n + 1:
+            self._slots = np.empty(n + 1, dtype=np.int64)
+        bound = _capacity(self._cell_of, g.ncell, g.periodic, self._counts, x.shape[1], self._slots)
+        if self._padded is None or self._padded.size < bound:
+            self._padded = np.empty(int(bound * 1.25) + 16, dtype=np.int32)
+        _scan_pairs(x, g.lo, g.hi, g.ncell, g.periodic, self._starts, self._order, self._cell_of,
+                    self.radius, self._slots, self._padded, self._nnb)
+        total = int(self._nnb.sum())
+        if self.idx is None or self.idx.size < total:
             self._allocate_pairs(int(total * 1.25) + 16)  # headroom: rebuilds rarely allocate
-        _scan_pairs(x, g.lo, g.hi, g.ncell, g.periodic, self._starts, self._order,
-                    self._cell_of, self.radius, True, self._nnb, self.offsets, self.idx)
+        _compact(self._slots, self._padded, self._nnb, self.offsets, self.idx)
         self.npairs = total
         self.builds += 1
         self._x = x
