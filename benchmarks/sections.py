@@ -164,28 +164,29 @@ def dam_break(ctx: Context) -> dict:
                      "t_reached_T": float(T[-1]), "status": status, "run_s": run_s,
                      "front_mean_err": mean, "front_max_err": mx})
     # the first span, T = 2.2: PySPH --tf 0.5 (a = 1 m), sphkit t_end = 0.1907 s (a = 0.146 m)
+    # (best of three runs each: on this shared 2-core machine single runs of 5 s scatter by 20 %)
     t_short = 0.5 * np.sqrt(2 * 9.81 / 1.0) / t_scale
-    s = ctx.sphkit("dam_break.yaml", _fresh(ctx.work / "db_short"), f"resolution.dx={0.03 * a}",
-                   f"time.t_end={t_short}", "output.pictures=0", "output.snapshots=1")
-    rows.append({"code": "sphkit", "span": "T <= 2.2", "particles": s["particles"], "steps": s["steps"],
-                 "t_reached_T": s["t_end"] * t_scale, "status": s["status"],
-                 "run_s": s["loop_s"], "front_mean_err": None, "front_max_err": None})
-    # the same span at PySPH's acoustic CFL (0.3 h/c; sphkit's default is 0.25): time.cfl = 1.2
-    s = ctx.sphkit("dam_break.yaml", _fresh(ctx.work / "db_short_cfl"), f"resolution.dx={0.03 * a}",
-                   f"time.t_end={t_short}", "output.pictures=0", "output.snapshots=1", "time.cfl=1.2")
-    rows.append({"code": "sphkit, cfl 0.3", "span": "T <= 2.2", "particles": s["particles"],
-                 "steps": s["steps"], "t_reached_T": s["t_end"] * t_scale, "status": s["status"],
-                 "run_s": s["loop_s"], "front_mean_err": s["metrics"]["front_mean_error"]["value"],
-                 "front_max_err": s["metrics"]["front_max_error"]["value"]})
+    for label, extra in (("sphkit", []), ("sphkit, cfl 0.3", ["time.cfl=1.2"])):
+        # cfl 0.3: PySPH's acoustic CFL (0.3 h/c); sphkit's default is 0.25
+        runs = [ctx.sphkit("dam_break.yaml", _fresh(ctx.work / "db_short"), f"resolution.dx={0.03 * a}",
+                           f"time.t_end={t_short}", "output.pictures=0", "output.snapshots=1", *extra)
+                for _ in range(3)]
+        s = min(runs, key=lambda x: x["loop_s"])
+        rows.append({"code": label, "span": "T <= 2.2", "particles": s["particles"], "steps": s["steps"],
+                     "t_reached_T": s["t_end"] * t_scale, "status": s["status"], "run_s": s["loop_s"],
+                     "all_run_s": [x["loop_s"] for x in runs],
+                     "front_mean_err": s["metrics"]["front_mean_error"]["value"],
+                     "front_max_err": s["metrics"]["front_max_error"]["value"]})
     if ctx.pysph:
-        out = _fresh(ctx.work / "pysph_db_short")
-        r = ctx.pysph("dam_break_2d", out, "--openmp", "--tf", "0.5")
+        runs = [ctx.pysph("dam_break_2d", _fresh(ctx.work / "pysph_db_short"), "--openmp", "--tf", "0.5")
+                for _ in range(3)]
+        r = min(runs, key=lambda x: x["run_s"])
         files = r["files"]
         n = sum(len(v["x"]) for v in files[-1]["arrays"].values())
         rows.append({"code": "pysph", "span": "T <= 2.2", "particles": n, "steps": files[-1]["count"],
                      "t_reached_T": files[-1]["t"] * np.sqrt(2 * 9.81 / 1.0),
                      "status": "completed" if r["completed"] else "stopped early", "run_s": r["run_s"],
-                     "front_mean_err": None, "front_max_err": None})
+                     "all_run_s": [x["run_s"] for x in runs], "front_mean_err": None, "front_max_err": None})
     for r in rows:
         r.setdefault("span", "whole run")
         r["particle_steps_per_s"] = r["particles"] * r["steps"] / r["run_s"] if r["run_s"] else None
@@ -209,7 +210,8 @@ def dam_break(ctx: Context) -> dict:
              "PySPH's `dam_break_2d` (a = 1 m, tf = 2.5 s, WCSPH, `--openmp`). Front Z = max x of the "
              "fluid + dx/2 for both; errors against the seven measured points with T ≤ 3. Run "
              "times exclude compilation (sphkit: the loop time of summary.json for the short span). "
-             "The second span stops both at T = 2.2 (PySPH `--tf 0.5`, sphkit `time.t_end=0.1907`).", "",
+             "The second span stops both at T = 2.2 (PySPH `--tf 0.5`, sphkit `time.t_end=0.1907`), best "
+             "of three runs each (all three in docs/bench/dam_break.json); its front errors cover T ≤ 2.2.", "",
              "| code | span | particles | steps | reached T | status | run s | particle-steps/s | T per wall s | front mean err | front max err |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
@@ -274,12 +276,70 @@ ALL: dict[str, Callable[[Context], dict]] = {"taylor_green": taylor_green, "dam_
                                              "diffusion": diffusion}
 
 
+def _pair_loops_markdown(d: dict) -> str:
+    t = d["taylor_green_nx200"]
+    lines = ["## Generated pair loops against a hand-written loop", "",
+             "`python3 benchmarks/pair_loops.py`: the rates pass that sphkit generates from the pair "
+             "terms of continuity (mass form, δ-SPH) and momentum (seed form, gravity), against the "
+             "same arithmetic written by hand as one numba loop (geometry on the fly), on the same "
+             f"particles and pair list, {d['threads']} threads, median of 20 calls.", "",
+             "| case | particles | listed pairs | generated | hand-written | ratio |", "|---|---|---|---|---|---|",
+             f"| Taylor–Green nx = 200 | {t['particles']} | {t['listed_pairs']} | "
+             f"{t['generated_ns_per_pair']:.2f} ns/pair | {t['hand_written_ns_per_pair']:.2f} ns/pair | "
+             f"{t['ratio']:.2f} |", "",
+             f"The two agree to {t['max_rel_difference']:.1e} (relative). Other rates passes, per listed pair:", "",
+             "| case | particles | listed pairs | ns per pair | terms |", "|---|---|---|---|---|"]
+    for name in ("square_drop_nx100", "dam_break_a33"):
+        r = d[name]
+        terms = " / ".join(", ".join(p) for p in r["terms"])
+        lines.append(f"| {name} | {r['particles']} | {r['listed_pairs']} | {r['ns_per_pair']:.2f} | {terms} |")
+    return "\n".join(lines + [""])
+
+
+def _threads_markdown(d: dict) -> str:
+    lines = ["## Threads beside a competing process", "",
+             f"`python3 benchmarks/threads.py`: the dam break for {d['steps']} steps in a fresh process, "
+             "alone and beside one CPU-bound Python busy loop, steps per second over the loop. "
+             "`auto` is sphkit's default (`sphkit.threads.Tuner`: it times the steps and every 2 s "
+             "tries the other thread count for 12 steps, keeping the faster).", "",
+             "| size | particles | setting | alone steps/s | beside a competitor | slowdown |",
+             "|---|---|---|---|---|---|"]
+    for r in d["rows"]:
+        lines.append(f"| {r['size']} | {r['particles']} | {r['setting']} | {r['alone_steps_per_s']:.0f} | "
+                     f"{r['busy_steps_per_s']:.0f} | {r['slowdown']:.2f} |")
+    return "\n".join(lines + [""])
+
+
+def _versions_markdown(d: dict) -> str:
+    lines = ["## Before and after the pair-term loops", "",
+             "`python3 benchmarks/compare_versions.py --baseline-python ...`: each case in a fresh process "
+             "per version, first with empty numba and loop caches (cold), then warm. `start-up` is "
+             "wall time minus loop time (setup, compilation or cache loading, output).", "",
+             "| case | version | particles | steps | loop s (warm) | particle-steps/s (warm) | start-up cold s | start-up warm s |",
+             "|---|---|---|---|---|---|---|---|"]
+    for case, versions in d.items():
+        for v, r in versions.items():
+            c, w = r["cold"], r["warm"]
+            lines.append(f"| {case} | {v} | {w['particles']} | {w['steps']} | {w['loop_s']:.2f} | "
+                         f"{w['particle_steps_per_s']:.3g} | {c['wall_s'] - c['loop_s']:.1f} | "
+                         f"{w['wall_s'] - w['loop_s']:.1f} |")
+    return "\n".join(lines + [""])
+
+
+EXTRA = {"pair_loops": _pair_loops_markdown, "threads": _threads_markdown, "versions": _versions_markdown}
+
+
 def write_markdown(store: Path, path: Path) -> None:
     parts = ["# Benchmarks", "",
-             "Produced by `python3 benchmarks/run_benchmarks.py [SECTION ...]`; raw numbers in "
-             f"`docs/bench/*.json`. Machine of the last run: {_machine()}.", ""]
+             "Produced by `python3 benchmarks/run_benchmarks.py [SECTION ...]` and the scripts named "
+             "in each section; raw numbers in `docs/bench/*.json`. Machine of the last run: "
+             f"{_machine()}.", ""]
     for name in ALL:
         f = store / f"{name}.json"
         if f.exists():
             parts.append(json.loads(f.read_text())["markdown"])
+    for name, render in EXTRA.items():
+        f = store / f"{name}.json"
+        if f.exists():
+            parts.append(render(json.loads(f.read_text())))
     path.write_text("\n".join(parts) + "\n")

@@ -8,11 +8,10 @@ loop (first step, which loads the kernels, excluded). The competitor is a Python
 started before the run and killed after it. Settings:
 
 * `2 threads` — numba's OpenMP layer as it comes;
-* `2 threads, active` — OMP_WAIT_POLICY=ACTIVE (threads spin after each region);
 * `2 threads, passive` — OMP_WAIT_POLICY=PASSIVE (threads sleep at once after a region);
 * `1 thread` — NUMBA_NUM_THREADS=1;
 * `auto` — what sphkit chooses by itself: sphkit.threads.Tuner, which times the steps and
-  probes the other thread count every 2 s.
+  tries the other thread count every 2 s, keeping the one with the shorter mean step.
 """
 from __future__ import annotations
 
@@ -28,7 +27,6 @@ ROOT = Path(__file__).resolve().parents[1]
 SIZES = {"a/20": 0.0073, "a/33": 0.00438, "a/66": 0.00219, "a/120": 0.0012167}
 SETTINGS = {
     "2 threads": {"SPHKIT_THREADS": "2"},
-    "2 threads, active": {"SPHKIT_THREADS": "2", "OMP_WAIT_POLICY": "ACTIVE"},
     "2 threads, passive": {"SPHKIT_THREADS": "2", "OMP_WAIT_POLICY": "PASSIVE"},
     "1 thread": {"SPHKIT_THREADS": "1"},
     "auto": {},
@@ -61,11 +59,19 @@ def one(dx: float, steps: int, env_extra: dict, competitor: bool) -> dict:
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--steps", type=int, default=300)
+    p.add_argument("--settings", nargs="+", choices=list(SETTINGS), default=list(SETTINGS),
+                   help="rerun only these; the other rows of docs/bench/threads.json are kept")
     args = p.parse_args()
+    path = ROOT / "docs" / "bench" / "threads.json"
+    kept = []
+    if path.exists() and set(args.settings) != set(SETTINGS):
+        kept = [r for r in json.loads(path.read_text())["rows"] if r["setting"] not in args.settings]
     one(SIZES["a/20"], 5, {}, False)  # warm the numba cache
     rows = []
     for size, dx in SIZES.items():
         for name, env in SETTINGS.items():
+            if name not in args.settings:
+                continue
             alone = one(dx, args.steps, env, False)
             busy = one(dx, args.steps, env, True)
             row = {"size": size, "dx": dx, "setting": name, "particles": alone["particles"],
@@ -74,7 +80,8 @@ def main() -> None:
                    "slowdown": alone["steps_per_s"] / busy["steps_per_s"]}
             rows.append(row)
             print(json.dumps(row), flush=True)
-    path = ROOT / "docs" / "bench" / "threads.json"
+    order = {(s, n): i for i, (s, n) in enumerate((s, n) for s in SIZES for n in SETTINGS)}
+    rows = sorted(kept + rows, key=lambda r: order[(r["size"], r["setting"])])
     path.write_text(json.dumps({"steps": args.steps, "rows": rows}, indent=2) + "\n")
     print("wrote", path)
 

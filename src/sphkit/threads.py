@@ -2,15 +2,18 @@
 
 A step is a handful of parallel regions, and each ends when its slowest thread does: beside
 one competing CPU-bound process a region waits for a descheduled thread, and two threads ran
-the dam break 1.8-2.9x slower than alone — slower than one thread, which the competitor
-barely touches (1.0-1.04x; docs/benchmarks.md, benchmarks/threads.py). Alone, two threads
-are 1.4-1.9x faster than one. No fixed rule wins both, so a run measures: `Tuner` times
-every step, and every `period_s` of wall time runs a short window of steps with the other
-thread count, keeping whichever had the shorter median step. Results do not depend on it:
-every pair loop gathers each particle's sums on one thread in a fixed order (no reduction
-across threads), so the state is bit-identical whatever the thread count.
+the dam break 2.7-18x slower than alone, slower than one thread, which the competitor slows
+1.0-1.1x (docs/benchmarks.md, benchmarks/threads.py). Alone, two threads are up to 1.9x
+faster than one. No fixed rule wins both, so a run measures: `Tuner` times every step and,
+once its first window is measured and then every `period_s` of wall time (doubling up to 32x
+while the choice holds), runs a window with the other thread count, keeping whichever had the
+shorter mean step by 10 %. The mean, not the median: beside a competitor most steps are fast
+and a few wait a whole scheduler slice, and those few set the throughput. A window is at
+least `window` steps and `window_s` seconds, so that it spans several scheduler slices.
 
-`SPHKIT_THREADS=N` (or `numba`'s own NUMBA_NUM_THREADS) fixes the count and turns the tuner off.
+Results do not depend on the count: every pair loop gathers each particle's sums on one
+thread in a fixed order (no reduction across threads), so the state is bit-identical.
+`SPHKIT_THREADS=N` fixes the count and turns the tuner off.
 """
 from __future__ import annotations
 
@@ -33,15 +36,16 @@ def requested() -> int | None:
 class Tuner:
     """Keeps the thread count whose recent steps were faster; probes the other now and then."""
 
-    def __init__(self, window: int = 12, period_s: float = 2.0, warmup: int = 3):
+    def __init__(self, window: int = 12, window_s: float = 0.15, period_s: float = 2.0, warmup: int = 3):
         fixed = requested()
         self.enabled = fixed is None and available() > 1
         self.options = (available(), 1)
         self.current = fixed or available()
-        self.window, self.period_s, self.warmup = window, period_s, warmup
+        self.window, self.window_s, self.period_s, self.warmup = window, window_s, period_s, warmup
+        self.base_period_s = period_s
         self.samples: dict[int, list[float]] = {k: [] for k in self.options}
         self.probing = False
-        self.last_probe = time.perf_counter()
+        self.last_probe = -float("inf")  # the first probe as soon as a window is measured
         self.switches = 0
         self.steps = 0
         numba.set_num_threads(self.current)
@@ -52,17 +56,25 @@ class Tuner:
             return
         mine = self.samples[self.current]
         mine.append(seconds)
-        del mine[:-self.window]
+        while len(mine) > self.window and sum(mine[1:]) >= self.window_s:
+            del mine[0]  # keep the latest window: >= `window` steps and >= `window_s` seconds
+        full = len(mine) >= self.window and sum(mine) >= self.window_s
         now = time.perf_counter()
         if self.probing:
-            if len(mine) >= self.window:
+            if full:
                 other = self.options[1] if self.current == self.options[0] else self.options[0]
-                best = min((self.current, other),
-                           key=lambda k: statistics.median(self.samples[k]) if self.samples[k] else float("inf"))
-                self._use(best)
+                probe = statistics.fmean(mine)  # the probed count is self.current here
+                kept = statistics.fmean(self.samples[other]) if self.samples[other] else float("inf")
+                # switch only for a clear gain (10 %): alone two threads win by 1.4-1.9x and
+                # beside a competitor one thread by about 2x, so noise never decides
+                switched = probe < 0.9 * kept
+                self._use(self.current if switched else other)
+                # a probe that confirms the choice makes the next one wait twice as long
+                # (2 s up to 32 s): a probe of the wrong count costs steps
+                self.period_s = self.base_period_s if switched else min(2 * self.period_s, 32 * self.base_period_s)
                 self.probing = False
                 self.last_probe = now
-        elif len(mine) >= self.window and now - self.last_probe > self.period_s:
+        elif full and now - self.last_probe > self.period_s:
             self.probing = True
             other = self.options[1] if self.current == self.options[0] else self.options[0]
             self.samples[other] = []
