@@ -224,7 +224,8 @@ def dam_break(ctx: Context) -> dict:
     spans = {}
     for r in rows:
         spans.setdefault(r["span"], {})[r["code"]] = r["T_per_wall_s"]
-    ratios = [f"{span}: {v['sphkit'] / v['pysph']:.2f}" for span, v in spans.items() if len(v) == 2]
+    ratios = [f"{span}: {v['sphkit'] / v['pysph']:.2f}" for span, v in spans.items()
+              if "sphkit" in v and "pysph" in v]
     if ratios:
         lines += ["", "Simulated T per wall second, sphkit / PySPH (above 1: sphkit faster): "
                   + "; ".join(ratios) + "."]
@@ -300,8 +301,11 @@ def _threads_markdown(d: dict) -> str:
     lines = ["## Threads beside a competing process", "",
              f"`python3 benchmarks/threads.py`: the dam break for {d['steps']} steps in a fresh process, "
              "alone and beside one CPU-bound Python busy loop, steps per second over the loop. "
-             "`auto` is sphkit's default (`sphkit.threads.Tuner`: it times the steps and every 2 s "
-             "tries the other thread count for 12 steps, keeping the faster).", "",
+             "`auto` is sphkit's default (`sphkit.threads.Tuner`: it times the steps and, after its "
+             "first window and then every 2 s (doubling while the choice holds), runs a window of at "
+             "least 12 steps and 0.15 s with the other thread count, keeping the one with the shorter "
+             "mean step by 10 %). `2 threads` is numba's OpenMP layer as it comes; `passive` sets "
+             "OMP_WAIT_POLICY=PASSIVE. Single runs scatter by 20-30 % on this machine.", "",
              "| size | particles | setting | alone steps/s | beside a competitor | slowdown |",
              "|---|---|---|---|---|---|"]
     for r in d["rows"]:
