@@ -1,7 +1,8 @@
 """Cell-list neighbour search: counting sort into cells, then a CSR list of pairs.
 
-The list is a gather list (each particle stores all its neighbours), so every physics loop
-is a `prange` over particles with no atomics. It stores only the neighbour indices: the
+The list is a gather list (each particle stores all its neighbours, except that with `fixed`
+set two fixed particles are not paired: no relation needs wall-wall pairs), so every physics
+loop is a `prange` over particles with no atomics. It stores only the neighbour indices: the
 generated pair loops (sphkit.loops) compute r_ab = x_a - x_b (minimum image on periodic
 axes), |r_ab|, W_ab and F_ab = W'(r)/r on the fly, which costs less than streaming them from
 memory. For hand-written loops and probes the same geometry is available as `rij, r, w, f`,
@@ -145,8 +146,10 @@ def _capacity(cell_of, ncell, periodic, counts, dim, slots):
 
 
 @njit(parallel=True, cache=True)
-def _scan_pairs(x, lo, hi, ncell, periodic, starts, order, cell_of, radius, slots, padded, nnb):
-    """Visit the 3^d cells around each particle and store its pairs from slots[i] on."""
+def _scan_pairs(x, lo, hi, ncell, periodic, starts, order, cell_of, radius, slots, padded, nnb,
+                fixed, skip_fixed):
+    """Visit the 3^d cells around each particle and store its pairs from slots[i] on; with
+    skip_fixed, pairs of two fixed particles (wall-wall: no relation uses them) are left out."""
     n, dim = x.shape
     r2max = radius * radius
     nx, ny, nz = ncell[0], ncell[1], ncell[2]
@@ -171,7 +174,7 @@ def _scan_pairs(x, lo, hi, ncell, periodic, starts, order, cell_of, radius, slot
                     cell = kx + nx * (ky + ny * kz)
                     for k in range(starts[cell], starts[cell + 1]):
                         j = order[k]
-                        if j == i:
+                        if j == i or (skip_fixed and fixed[i] and fixed[j]):
                             continue
                         r2 = 0.0
                         for a in range(dim):
@@ -252,6 +255,8 @@ class NeighborList:
     idx: np.ndarray = field(default=None)
     npairs: int = 0
     skin: float = 0.0  # [m], beyond the support 2h
+    #: int8 per particle, 1 = fixed; when set, pairs of two fixed particles are not listed
+    fixed: np.ndarray | None = None
     builds: int = 0
     refreshes: int = 0
     _x_ref: np.ndarray = field(default=None, repr=False)
@@ -367,8 +372,9 @@ class NeighborList:
         bound = _capacity(self._cell_of, g.ncell, g.periodic, self._counts, x.shape[1], self._slots)
         if self._padded is None or self._padded.size < bound:
             self._padded = np.empty(int(bound * 1.25) + 16, dtype=np.int32)
+        fixed = self.fixed if self.fixed is not None else np.zeros(n, dtype=np.int8)
         _scan_pairs(x, g.lo, g.hi, g.ncell, g.periodic, self._starts, self._order, self._cell_of,
-                    self.radius, self._slots, self._padded, self._nnb)
+                    self.radius, self._slots, self._padded, self._nnb, fixed, self.fixed is not None)
         total = int(self._nnb.sum())
         if self.idx is None or self.idx.size < total:
             self._allocate_pairs(int(total * 1.25) + 16)  # headroom: rebuilds rarely allocate

@@ -152,6 +152,9 @@ class Simulation:
         """Neighbours, derived quantities and all rates at the current state."""
         P = self.particles
         t0 = time.perf_counter()
+        # no relation pairs two walls: the list leaves wall-wall pairs out (hand-written
+        # loops see fluid-fluid, fluid-wall and wall-fluid pairs)
+        self.nbrs.fixed = 1 - P["mobile"]
         self.nbrs.update(P["x"])
         self.timers["neighbors"] += time.perf_counter() - t0
         P.zero_rates()

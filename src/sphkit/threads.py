@@ -36,7 +36,7 @@ def requested() -> int | None:
 class Tuner:
     """Keeps the thread count whose recent steps were faster; probes the other now and then."""
 
-    def __init__(self, window: int = 12, window_s: float = 0.15, period_s: float = 2.0, warmup: int = 3):
+    def __init__(self, window: int = 12, window_s: float = 0.06, period_s: float = 2.0, warmup: int = 3):
         fixed = requested()
         self.enabled = fixed is None and available() > 1
         self.options = (available(), 1)
