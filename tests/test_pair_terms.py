@@ -166,3 +166,31 @@ def test_state_does_not_depend_on_the_thread_count(tmp_path, monkeypatch):
         order = np.argsort(P["id"])
         states.append(np.hstack([P["x"][order], P["u"][order], P["rho"][order, None]]))
     assert np.array_equal(states[0], states[1])
+
+
+def test_generated_loops_are_cached_between_processes(tmp_path):
+    """The first process writes the pass modules and numba compiles them into its cache; a
+    second process of the same case writes no module and no cache entry (it loads them)."""
+    import os
+    import subprocess
+    import sys
+
+    import yaml
+
+    from conftest import still_water
+    case = tmp_path / "still.yaml"
+    raw = still_water(8)
+    raw["time"] = {"t_end": 1.0, "max_steps": 3}
+    case.write_text(yaml.safe_dump(raw))
+    env = dict(os.environ, SPHKIT_CACHE_DIR=str(tmp_path / "loops"))
+
+    def run(out: str) -> dict[str, float]:
+        subprocess.run([sys.executable, "-m", "sphkit.cli", "run", str(case), "--out", str(tmp_path / out),
+                        "--quiet"], env=env, check=True, capture_output=True)
+        return {str(p.relative_to(tmp_path)): p.stat().st_mtime_ns for p in (tmp_path / "loops").rglob("*")
+                if p.is_file()}
+
+    first = run("one")
+    modules = [k for k in first if k.endswith(".py")]
+    assert len(modules) >= 3 and any(k.endswith(".nbi") for k in first)
+    assert run("two") == first
