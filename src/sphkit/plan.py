@@ -232,7 +232,7 @@ def format_plan(plan: Plan) -> str:
         for line in getattr(phys.declared, "plan_notes", lambda scene: [])(s):
             lines.append(f"      {phys.name}: {line}")
     if plan.passes:
-        lines.append("generated pair loops (one pass over the pairs each):")
+        lines.append("generated loops, in the order they run (each one walk over the particles and their pairs):")
         for label, terms in plan.passes:
             lines.append(f"  {label:<13} {', '.join(terms)}")
     integrated = {f.name for f in plan.fields if f.integrated}
