@@ -3,6 +3,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 import yaml
 
@@ -87,3 +88,37 @@ def test_schema_has_plugin_sections(tmp_path):
     schema = json.loads(path.read_text())
     defs = json.dumps(schema)
     assert "pressure_form" in defs and "no_slip" in defs and "column_width" in defs
+
+
+ESCAPES = [
+    "().__class__.__bases__[0].__subclasses__().__len__()",
+    "(lambda: 1)()",
+    "[y for y in (1, 2)][0]",
+    "__import__('os').getcwd()",
+    "sin.__globals__",
+    "where(x < 0, 1, 2)[0]",
+    "maximum(x, 1, out=x)",
+    "'a' * 3",
+]
+
+
+@pytest.mark.parametrize("expr", ESCAPES)
+def test_case_expressions_cannot_reach_python(expr, tmp_path, capsys):
+    """Case values are arithmetic over a whitelisted syntax tree: the known escapes (attribute
+    access, subscripts, lambdas, comprehensions, keyword arguments, strings) exit 2 naming the
+    field, before anything runs."""
+    from sphkit.cli import main
+    code = main(["check", str(CASES / "drop_impact.yaml"), "--set", f'bodies.1.pressure="{expr}"'])
+    assert code == 2
+    err = capsys.readouterr().err
+    assert "bodies.1.p: cannot evaluate" in err, err  # the pressure field of body 1
+    assert any(word in err for word in ("not allowed", "only", "unknown name")), err
+
+
+def test_case_expressions_still_compute():
+    from sphkit.expressions import evaluate_expression
+    x = np.array([-1.0, 0.5, 2.0])
+    v = evaluate_expression("where(x < 0, 300.0, 400.0) + 2**3 - -1 + rho*g*(2*a - x) % 7 // 1",
+                            {"x": x, "rho": 1000.0, "g": 9.81, "a": 0.146})
+    assert np.allclose(v, np.where(x < 0, 300.0, 400.0) + 9 + (1000.0 * 9.81 * (0.292 - x)) % 7 // 1)
+    assert evaluate_expression("pi * sqrt(4)", {}) == pytest.approx(2 * np.pi)

@@ -7,10 +7,7 @@ import numpy as np
 
 from .api import Scene
 from .case import CaseError
-
-_EXPR_NAMES = {name: getattr(np, name) for name in (
-    "pi", "sin", "cos", "tan", "exp", "log", "sqrt", "tanh", "abs", "where", "minimum",
-    "maximum", "arctan2", "sinh", "cosh", "e")}
+from .expressions import evaluate_expression
 
 
 def evaluate(expr, x: np.ndarray, params: dict[str, float], where: str) -> np.ndarray:
@@ -18,12 +15,11 @@ def evaluate(expr, x: np.ndarray, params: dict[str, float], where: str) -> np.nd
     n = x.shape[0]
     if not isinstance(expr, str):
         return np.full(n, float(expr))
-    names = dict(_EXPR_NAMES)
-    names.update(params)
+    names = dict(params)
     for a, axis in enumerate("xyz"[: x.shape[1]]):
         names[axis] = x[:, a]
     try:
-        value = eval(expr, {"__builtins__": {}}, names)  # noqa: S307 (no builtins: arithmetic only)
+        value = evaluate_expression(expr, names)
     except Exception as exc:  # the user's expression: report it with its place in the case
         raise CaseError(f"{where}: cannot evaluate {expr!r}: {exc}") from None
     return np.broadcast_to(np.asarray(value, dtype=float), (n,)).copy()
