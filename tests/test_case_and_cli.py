@@ -122,3 +122,13 @@ def test_case_expressions_still_compute():
                             {"x": x, "rho": 1000.0, "g": 9.81, "a": 0.146})
     assert np.allclose(v, np.where(x < 0, 300.0, 400.0) + 9 + (1000.0 * 9.81 * (0.292 - x)) % 7 // 1)
     assert evaluate_expression("pi * sqrt(4)", {}) == pytest.approx(2 * np.pi)
+
+
+def test_an_unknown_picture_field_fails_at_check_not_in_the_run(capsys):
+    """`output.color_by=pressure` used to pass check and kill the run at its first picture."""
+    assert main(["check", str(CASES / "dam_break.yaml"), "--set", "output.color_by=pressure"]) == 2
+    err = capsys.readouterr().err
+    assert "output.color_by: 'pressure' is not a field of this run (did you mean 'p'?)" in err
+    assert main(["check", str(CASES / "dam_break.yaml"), "--set", "output.color_by=p"]) == 0
+    assert main(["check", str(CASES / "heated_wall_2d.yaml"), "--set", "output.fields=[T, rhoo]"]) == 2
+    assert "output.fields: 'rhoo' is not a field of this run (did you mean 'rho'?)" in capsys.readouterr().err

@@ -72,3 +72,25 @@ def test_blow_up_stops_with_message_and_keeps_snapshots(tmp_path, capsys):
     assert s["status"] == "unstable" and "non-finite" in s["message"]
     with h5py.File(out / "result.h5") as f:
         assert "000000" in f["snapshots"]
+
+
+def test_progress_rate_and_eta_leave_out_compilation():
+    """A first step of 100 s (compilation), then 1 s per step of 1e-3 s simulated: the ETA is
+    that of the steady pace, not of the average since the start (which read 693 186 s once)."""
+    import io
+    from types import SimpleNamespace
+
+    from sphkit.runner import Progress
+    clock = SimpleNamespace(now=0.0)
+    p = Progress(t_end=1.0, every_s=0.0, stream=io.StringIO(), clock=lambda: clock.now)
+    sim = SimpleNamespace(t=1e-3, step=1, dt=1e-3, particles=SimpleNamespace(n=10))
+    clock.now = 100.0
+    p.first_step_done(sim)
+    for k in range(2, 12):
+        clock.now += 1.0
+        sim.t, sim.step = k * 1e-3, k
+        p.update(sim)
+    steps_per_s, eta = p.rate_and_eta(sim.t, sim.step, clock.now)
+    assert steps_per_s == pytest.approx(1.0)
+    assert eta == pytest.approx((1.0 - 11e-3) / 1e-3, rel=1e-9)  # 989 s, not ~9000 s
+    assert "ETA  989.0 s" in p.stream.getvalue().splitlines()[-1]

@@ -135,6 +135,30 @@ def check_contracts(physics: list[Physics], scene: Scene, fields: dict[str, Fiel
     return [(label, [u.bound.label for u in group]) for label, group in layout]
 
 
+#: names people write for the fields (a hint when the field name is wrong)
+_FIELD_ALIASES = {"pressure": "p", "velocity": "u", "density": "rho", "temperature": "T",
+                  "position": "x", "mass": "m", "vapour": "Y", "vapor": "Y"}
+
+
+def check_output_fields(output, fields: dict[str, Field]) -> None:
+    """output.color_by and output.fields name fields this run allocates (checked before a
+    particle exists: a run must not fail at its first picture)."""
+    import difflib
+    known = sorted(fields)
+
+    def fail(where: str, name: str, extra: list[str]) -> None:
+        guess = _FIELD_ALIASES.get(name.lower()) or next(iter(difflib.get_close_matches(name, known + extra, 1)), None)
+        hint = f" (did you mean {guess!r}?)" if guess in known + extra else ""
+        raise ValueError(f"{where}: {name!r} is not a field of this run{hint}; choose "
+                         f"{', '.join(extra + known)}")
+
+    if output.color_by not in ("phase", "speed") and output.color_by not in fields:
+        fail("output.color_by", output.color_by, ["phase", "speed"])
+    for name in output.fields or []:
+        if name not in fields:
+            fail("output.fields", name, [])
+
+
 def _declared_fields(active: list[ActivePhysics], scene: Scene) -> dict[str, Field]:
     fields: dict[str, Field] = {}
     core = {f.name for f in CORE_FIELDS}
@@ -198,6 +222,7 @@ def make_plan(case, offers: dict[str, Offer]) -> Plan:
     all_fields.update(fields)
     phase_constants = {k for props in scene.phases.values() for k in props}
     periodic = tuple(case.domain.periodic or [False] * case.dimension)
+    check_output_fields(case.output, all_fields)
     passes = check_contracts([a.declared for a in active], scene, all_fields, phase_constants,
                              case.dimension, kernel_id(case.resolution.kernel), periodic,
                              providers(offers, scene))

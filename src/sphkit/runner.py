@@ -69,22 +69,44 @@ class Schedule:
 
 
 class Progress:
-    """A line every few seconds: step, simulated time, dt, throughput and ETA."""
+    """A line every few seconds: step, simulated time, dt, throughput and ETA.
 
-    def __init__(self, t_end: float, every_s: float, stream=sys.stderr, quiet: bool = False):
+    Rate and ETA come from a moving window of the last `window_s` seconds of wall time, which
+    starts after the first step (compilation and cache loading), so neither the first line
+    (it read an ETA of 693 186 s on the dam break) nor a change of pace later is averaged away.
+    """
+
+    def __init__(self, t_end: float, every_s: float, stream=sys.stderr, quiet: bool = False,
+                 window_s: float = 30.0, clock=time.perf_counter):
         self.t_end, self.every, self.stream, self.quiet = t_end, every_s, stream, quiet
-        self.start = time.perf_counter()
-        self.last = self.start
+        self.window_s, self.clock = window_s, clock
+        self.start = self.last = clock()
+        self.samples: list[tuple[float, float, int]] = []  # (wall, simulated t, step)
+
+    def rate_and_eta(self, t: float, step: int, now: float) -> tuple[float, float]:
+        """(steps per wall second, seconds left) over the window; NaN until two samples."""
+        self.samples.append((now, t, step))
+        while len(self.samples) > 2 and now - self.samples[1][0] > self.window_s:
+            self.samples.pop(0)
+        if len(self.samples) < 2:
+            return float("nan"), float("nan")
+        (w0, t0, s0), (w1, t1, s1) = self.samples[0], self.samples[-1]
+        if w1 <= w0 or t1 <= t0:
+            return float("nan"), float("nan")
+        return (s1 - s0) / (w1 - w0), (self.t_end - t1) * (w1 - w0) / (t1 - t0)
+
+    def first_step_done(self, sim) -> None:
+        """Start the window after the step that compiled the loops."""
+        self.samples = [(self.clock(), sim.t, sim.step)]
 
     def update(self, sim: Simulation, force: bool = False) -> None:
-        now = time.perf_counter()
+        now = self.clock()
         if self.quiet or (not force and now - self.last < self.every):
             return
         self.last = now
-        elapsed = now - self.start
         frac = sim.t / self.t_end
-        eta = elapsed * (1 - frac) / frac if frac > 0 else float("nan")
-        rate = sim.step * sim.particles.n / elapsed if elapsed > 0 else 0.0
+        steps_per_s, eta = self.rate_and_eta(sim.t, sim.step, now)
+        rate = steps_per_s * sim.particles.n
         print(f"step {sim.step:7d}  t = {sim.t:.4e} s ({100 * frac:5.1f}%)  dt = {sim.dt:.3e} s  "
               f"{rate:.3g} particle-steps/s  ETA {eta:6.1f} s", file=self.stream, flush=True)
 
@@ -131,6 +153,7 @@ def run_plan(plan: Plan, out: Path, overwrite: bool = False, quiet: bool = False
                                f"{sim.step}, t = {sim.t:.6g} s (dt = {sim.dt:.3g} s)")
             if dt_first is None:
                 dt_first = sim.dt_stable
+                progress.first_step_done(sim)
             elif sim.dt_stable < tc.min_dt_ratio * dt_first:
                 raise Unstable(f"time step collapsed to {sim.dt_stable:.3e} s (first step {dt_first:.3e} s) "
                                f"at step {sim.step}, t = {sim.t:.6g} s; limits: {sim.dt_limits}")
