@@ -22,6 +22,6 @@ bodies:
 physics:
   momentum: {interface_repulsion: 0.1}
 analysis:
-  impact_spreading: {phase: liquid, diameter: 5.0e-5, speed: 2.0}
+  impact_spreading: {phase: liquid}  # D and U from the drop body
 time: {t_end: 7.5e-5}
 output: {snapshots: 10, pictures: 4, color_by: phase}

@@ -154,7 +154,8 @@ def test_impact_spreading_probe_on_a_lattice_film():
     n = X.size
     P = {"x": np.stack([X.ravel(), Y.ravel()], 1), "phase": np.zeros(n, int),
          "mobile": np.ones(n, np.int8), "m": np.ones(n)}
-    sim = SimpleNamespace(particles=P, dx=dx, t=0.0, phases=SimpleNamespace(names=["liquid"]))
+    sim = SimpleNamespace(particles=P, dx=dx, t=0.0, phases=SimpleNamespace(names=["liquid"]),
+                          case=SimpleNamespace(bodies=[]))
     probe = ImpactSpreading(ImpactSpreadingConfig(phase="liquid", diameter=D, speed=2.0))
     probe.setup(sim)
     assert probe.beta[-1] == pytest.approx(3.0, rel=1e-9)
@@ -167,3 +168,17 @@ def test_probe_with_an_unknown_phase_names_the_field(case_raw):
     raw = case_raw("square_drop.yaml", analysis__drop_check__phase="oil")
     with pytest.raises(ValueError, match=r"analysis\.drop_check\.phase: 'oil' is not a phase.*liquid"):
         Simulation(case_from(raw)).setup()
+
+
+def test_impact_probe_takes_diameter_and_speed_from_the_drop_body(tmp_path):
+    """`--set bodies.1.velocity.1=-3` changes the impact speed the probe uses (We, Re, D/U):
+    before, the probe kept its own `speed: 2.0` and reported the 2 m/s numbers."""
+    runs = {}
+    for u in (2.0, 3.0):
+        res = run_case_file("drop_impact.yaml", tmp_path / str(u), "resolution.dx=6.25e-6",
+                            "time.max_steps=2", f"bodies.1.velocity.1={-u}")
+        runs[u] = res.metrics
+    assert runs[3.0]["impact_speed"]["value"] == pytest.approx(3.0)
+    assert runs[3.0]["drop_diameter"]["value"] == pytest.approx(5.0e-5)
+    assert runs[3.0]["weber"]["value"] / runs[2.0]["weber"]["value"] == pytest.approx(2.25, rel=1e-12)
+    assert runs[3.0]["reynolds"]["value"] / runs[2.0]["reynolds"]["value"] == pytest.approx(1.5, rel=1e-12)

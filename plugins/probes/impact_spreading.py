@@ -9,7 +9,9 @@ Metrics: beta_max and the time it is reached, in units of D/U (U the impact spee
 final height. There is no pass/fail reference: the published correlations (Pasandideh-Fard et
 al. 1996; Clanet et al. 2004) are for axisymmetric drops, and this probe also runs in 2D
 (planar) scenes, where the spreading differs; the summary names the 3D correlation value only
-for orientation.
+for orientation. D and U are taken from the drop's body in the case (the last circle or sphere
+of the phase: twice its radius and the norm of its velocity), so `--set` on the body changes
+them too; the probe's `diameter` / `speed` override them only when given.
 """
 from __future__ import annotations
 
@@ -23,8 +25,8 @@ from sphkit.api import Physics, PluginConfig, hookimpl
 
 class ImpactSpreadingConfig(PluginConfig):
     phase: str = F(description="the drop's phase")
-    diameter: float = F(gt=0.0, description="drop diameter D [m]")
-    speed: float = F(gt=0.0, description="impact speed U [m/s]")
+    diameter: float | None = F(None, gt=0.0, description="drop diameter D [m]; default: from the drop's body")
+    speed: float | None = F(None, gt=0.0, description="impact speed U [m/s]; default: from the drop's body")
     wall_y: float = F(0.0, description="height of the wall surface [m]")
     every: int = F(20, ge=1, description="sample every this many steps")
 
@@ -39,9 +41,28 @@ class ImpactSpreading(Physics):
 
     def setup(self, sim):
         self.k = self.phase_index(sim, self.config.phase)
+        self.D, self.U = self.drop_scale(sim.case)
         self.t, self.beta, self.height = [], [], []
         self.calls = 0
         self._sample(sim)
+
+    def drop_scale(self, case) -> tuple[float, float]:
+        """(D, U): the probe's values where given, else the drop body's diameter and speed."""
+        c = self.config
+        drops = [b for b in case.bodies if b.phase == c.phase and b.shape in ("circle", "sphere")]
+        body = drops[-1] if drops else None
+        D = c.diameter or (2.0 * body.radius if body is not None else None)
+        U = c.speed
+        if U is None and body is not None and body.velocity is not None:
+            try:
+                U = float(np.linalg.norm([float(v) for v in body.velocity]))
+            except (TypeError, ValueError):  # an expression: the probe needs the number
+                U = None
+        if not D or not U:
+            raise ValueError(f"analysis.impact_spreading: no circle or sphere body of phase {c.phase!r} "
+                             "with a numeric velocity gives D and U; set analysis.impact_spreading.diameter "
+                             "and .speed")
+        return float(D), float(U)
 
     def _sample(self, sim):
         P, c = sim.particles, self.config
@@ -49,13 +70,13 @@ class ImpactSpreading(Physics):
         x = P["x"][drop]
         y = x[:, 1] - c.wall_y
         foot = x[y < 1.5 * sim.dx, 0]
-        beta = (float(np.ptp(foot)) + sim.dx) / c.diameter if foot.size else 0.0
+        beta = (float(np.ptp(foot)) + sim.dx) / self.D if foot.size else 0.0
         self.t.append(sim.t)
         self.beta.append(beta)
         xc = float(np.average(x[:, 0], weights=P["m"][drop]))
         centre = np.abs(x[:, 0] - xc) < 2.0 * sim.dx
         apex = float(y[centre].max()) if centre.any() else -0.5 * sim.dx
-        self.height.append((apex + 0.5 * sim.dx) / c.diameter)
+        self.height.append((apex + 0.5 * sim.dx) / self.D)
 
     def after_step(self, sim):
         self.calls += 1
@@ -67,17 +88,20 @@ class ImpactSpreading(Physics):
         c = self.config
         props = sim.scene.phases[c.phase]
         rho, sigma, mu = props["rho0"], props.get("sigma") or float("nan"), props.get("mu") or float("nan")
-        we, re = rho * c.speed ** 2 * c.diameter / sigma, rho * c.speed * c.diameter / mu
+        D, U = self.D, self.U
+        we, re = rho * U ** 2 * D / sigma, rho * U * D / mu
         theta = math.radians(sim.shared.get("contact_angle_deg") or 90.0)
         pf = math.sqrt((we + 12.0) / (3.0 * (1.0 - math.cos(theta)) + 4.0 * we / math.sqrt(re)))
         i = int(np.argmax(self.beta))
         nan = float("nan")
         return {"beta_max": {"value": self.beta[i], "reference": pf, "error": nan, "tolerance": nan},
-                "t_beta_max": {"value": self.t[i] * c.speed / c.diameter, "reference": nan, "error": nan,
+                "t_beta_max": {"value": self.t[i] * U / D, "reference": nan, "error": nan,
                                "tolerance": nan},
                 "final_height": {"value": self.height[-1], "reference": nan, "error": nan, "tolerance": nan},
                 "weber": {"value": we, "reference": nan, "error": nan, "tolerance": nan},
-                "reynolds": {"value": re, "reference": nan, "error": nan, "tolerance": nan}}
+                "reynolds": {"value": re, "reference": nan, "error": nan, "tolerance": nan},
+                "impact_speed": {"value": U, "reference": nan, "error": nan, "tolerance": nan},
+                "drop_diameter": {"value": D, "reference": nan, "error": nan, "tolerance": nan}}
 
     def series(self):
         return {"t": np.array(self.t), "spreading_factor": np.array(self.beta), "height": np.array(self.height)}
