@@ -194,3 +194,12 @@ def test_generated_loops_are_cached_between_processes(tmp_path):
     modules = [k for k in first if k.endswith(".py")]
     assert len(modules) >= 3 and any(k.endswith(".nbi") for k in first)
     assert run("two") == first
+
+
+def test_an_unwritable_loop_cache_falls_back_to_the_temp_folder(tmp_path, monkeypatch):
+    from sphkit import loops
+    blocker = tmp_path / "not_a_folder"
+    blocker.write_text("a file where the cache folder should be")
+    monkeypatch.setenv("SPHKIT_CACHE_DIR", str(blocker / "loops"))
+    path = loops._write_module("sphkit_loop_test_fallback", "x = 1\n")
+    assert path.read_text() == "x = 1\n" and blocker not in path.parents

@@ -308,6 +308,24 @@ def _used_components(u: TermUse, dim: int, only: str | None = None) -> set[int]:
     return used
 
 
+def _write_module(name: str, source: str) -> Path:
+    """The module file in the cache folder, written once (write, then rename: concurrent runs
+    never see half a file); an unwritable cache folder falls back to one in the temp folder."""
+    import tempfile
+    for folder in (cache_dir(), Path(tempfile.gettempdir()) / f"sphkit-loops-{os.getuid()}"):
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+            path = folder / f"{name}.py"
+            if not path.exists():
+                tmp = folder / f".{name}.{os.getpid()}.tmp"
+                tmp.write_text(source)
+                os.replace(tmp, path)
+            return path
+        except OSError:
+            continue
+    raise OSError(f"cannot write the generated loop {name}.py: set SPHKIT_CACHE_DIR to a writable folder")
+
+
 def load(source: str, modules: list[str]):
     """Write the pass module under a name hashed from its text and its terms' sources; import it."""
     digest = hashlib.sha256(source.encode())
@@ -322,13 +340,7 @@ def load(source: str, modules: list[str]):
     name = f"sphkit_loop_{digest.hexdigest()[:20]}"
     if name in sys.modules:
         return sys.modules[name].run
-    folder = cache_dir()
-    folder.mkdir(parents=True, exist_ok=True)
-    path = folder / f"{name}.py"
-    if not path.exists():  # write-then-rename: concurrent runs never see half a file
-        tmp = folder / f".{name}.{os.getpid()}.tmp"
-        tmp.write_text(source)
-        os.replace(tmp, path)
+    path = _write_module(name, source)
     spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
     sys.modules[name] = module
