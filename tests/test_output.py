@@ -94,3 +94,31 @@ def test_progress_rate_and_eta_leave_out_compilation():
     assert steps_per_s == pytest.approx(1.0)
     assert eta == pytest.approx((1.0 - 11e-3) / 1e-3, rel=1e-9)  # 989 s, not ~9000 s
     assert "ETA  989.0 s" in p.stream.getvalue().splitlines()[-1]
+
+
+def test_guards_measure_density_deviation_and_particles_out_of_the_domain():
+    import numpy as np
+
+    from sphkit.guards import measure
+    x = np.array([[0.5, 0.5], [1.2, 0.5], [0.5, -0.1], [-3.0, 0.5], [0.5, 0.5]])
+    rho = np.array([1000.0, 1010.0, 1.2, 1.26, 2000.0])
+    phase = np.array([0, 0, 1, 1, 0], dtype=np.int32)
+    mobile = np.array([1, 1, 1, 1, 0], dtype=np.int8)  # the last, a wall, counts for nothing
+    dev, out = measure(rho, phase, mobile, np.array([1000.0, 1.2]), x, np.zeros(2), np.ones(2),
+                       np.array([0, 1], np.int8))  # x periodic: only y bounds the domain
+    assert dev == pytest.approx(0.05) and out == 1
+
+
+def test_a_too_soft_fluid_warns_and_the_summary_says_so(tmp_path):
+    """Water at rest 5 cm deep with c = 2 m/s: hydrostatic compression rho g H / (rho c^2)
+    ~ 12 %, far above the 3 % warning level; the default sound speed stays below 1 %."""
+    from conftest import run_raw
+    raw = still_water()
+    raw["time"] = {"t_end": 1.0, "max_steps": 200}
+    ok = run_raw(raw, tmp_path / "ok").summary["guards"]
+    assert ok["max_density_deviation"] < 0.01 and not ok["warnings"]
+    raw["phases"]["water"]["sound_speed"] = 2.0
+    soft = run_raw(raw, tmp_path / "soft").summary["guards"]
+    assert soft["max_density_deviation"] > 0.03
+    assert "density deviates" in soft["warnings"][0]
+    assert soft["fluid_outside_domain_max"] == 0

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from .case import case_json
+from .guards import Guards
 from .output.hdf5 import ResultFile, versions
 from .output.pictures import series_plot, snapshot
 from .output.xdmf import write_xdmf
@@ -99,7 +100,7 @@ class Progress:
         """Start the window after the step that compiled the loops."""
         self.samples = [(self.clock(), sim.t, sim.step)]
 
-    def update(self, sim: Simulation, force: bool = False) -> None:
+    def update(self, sim: Simulation, guards=None, force: bool = False) -> None:
         now = self.clock()
         if self.quiet or (not force and now - self.last < self.every):
             return
@@ -107,8 +108,13 @@ class Progress:
         frac = sim.t / self.t_end
         steps_per_s, eta = self.rate_and_eta(sim.t, sim.step, now)
         rate = steps_per_s * sim.particles.n
+        extra = ""
+        if guards is not None:
+            extra = f"  |rho/rho0-1| {100 * guards.density_deviation:.2f}%"
+            if guards.outside:
+                extra += f"  {guards.outside} outside"
         print(f"step {sim.step:7d}  t = {sim.t:.4e} s ({100 * frac:5.1f}%)  dt = {sim.dt:.3e} s  "
-              f"{rate:.3g} particle-steps/s  ETA {eta:6.1f} s", file=self.stream, flush=True)
+              f"{rate:.3g} particle-steps/s  ETA {eta:6.1f} s{extra}", file=self.stream, flush=True)
 
 
 def run_plan(plan: Plan, out: Path, overwrite: bool = False, quiet: bool = False) -> RunResult:
@@ -135,6 +141,7 @@ def run_plan(plan: Plan, out: Path, overwrite: bool = False, quiet: bool = False
     if oc.pictures:
         picture("t0000")
     progress = Progress(tc.t_end, tc.progress_s, quiet=quiet)
+    guards = Guards.for_case(case, stream=None if quiet else sys.stderr)
     status, message = "completed", ""
     step_times: list[float] = []
     dt_first = None
@@ -148,6 +155,8 @@ def run_plan(plan: Plan, out: Path, overwrite: bool = False, quiet: bool = False
             ts = time.perf_counter()
             finite = sim.advance(t_stop)
             step_times.append(time.perf_counter() - ts)
+            if finite:
+                guards.check(sim)
             if not finite:
                 raise Unstable(f"non-finite velocity or non-finite/non-positive density at step "
                                f"{sim.step}, t = {sim.t:.6g} s (dt = {sim.dt:.3g} s)")
@@ -162,11 +171,11 @@ def run_plan(plan: Plan, out: Path, overwrite: bool = False, quiet: bool = False
                 write_xdmf(out / "result.xdmf", "result.h5", result.snapshots, sim.dim)
             if pics_due.reached(sim.t):
                 picture(f"t{pics_due.done:04d}")
-            progress.update(sim)
+            progress.update(sim, guards)
     except Unstable as exc:
         status, message = "unstable", str(exc) + "; the snapshots written before it are kept in result.h5"
         print(f"sphkit: {message}", file=sys.stderr)
-    progress.update(sim, force=True)
+    progress.update(sim, guards, force=True)
     wall_s = time.perf_counter() - wall0
     metrics = sim.diagnostics() if status != "unstable" else {}
     metrics = {k: v for k, v in metrics.items() if v is not None}
@@ -206,6 +215,7 @@ def run_plan(plan: Plan, out: Path, overwrite: bool = False, quiet: bool = False
         "active_physics": [p.name for p in plan.physics],
         "fields": sorted(sim.particles.arrays),
         "metrics": metrics,
+        "guards": guards.summary(),
         "versions": versions(),
     }
     (out / "summary.json").write_text(json.dumps(_finite(summary), indent=2) + "\n")
