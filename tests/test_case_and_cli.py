@@ -132,3 +132,11 @@ def test_an_unknown_picture_field_fails_at_check_not_in_the_run(capsys):
     assert main(["check", str(CASES / "dam_break.yaml"), "--set", "output.color_by=p"]) == 0
     assert main(["check", str(CASES / "heated_wall_2d.yaml"), "--set", "output.fields=[T, rhoo]"]) == 2
     assert "output.fields: 'rhoo' is not a field of this run (did you mean 'rho'?)" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("key, suggestion", [("resolution.nxx=20", "resolution.nx"),
+                                             ("bodies.1.raduis=1.0e-5", "bodies.1.radius"),
+                                             ("physics.momentum.alpa=0.1", "physics.momentum.alpha")])
+def test_unknown_keys_get_the_close_match(key, suggestion, capsys):
+    assert main(["check", str(CASES / "drop_impact.yaml"), "--set", key]) == 2
+    assert f"unknown field; did you mean {suggestion!r}?" in capsys.readouterr().err

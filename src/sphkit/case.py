@@ -6,6 +6,8 @@ and may declare per-phase properties (``phases.<phase>.<property>``).
 """
 from __future__ import annotations
 
+import difflib
+
 import copy
 import json
 from pathlib import Path
@@ -224,6 +226,30 @@ def apply_override(raw: dict, path: list[str], value: Any) -> None:
         node[last] = value
 
 
+def _field_names_at(model, path: list) -> list[str]:
+    """Field names of the sub-model at a validation error's location (best effort)."""
+    import typing
+    ann = model
+    for part in path + [None]:
+        for _ in range(4):  # unwrap Optional / list / dict / Union down to a model
+            if isinstance(ann, type) and issubclass(ann, BaseModel):
+                break
+            args = [a for a in typing.get_args(ann) if a is not type(None)]
+            if not args:
+                return []
+            models = [a for a in args if isinstance(a, type) and issubclass(a, BaseModel)]
+            ann = models[0] if models else args[-1]
+        if not (isinstance(ann, type) and issubclass(ann, BaseModel)):
+            return []
+        if part is None:
+            return list(ann.model_fields)
+        if isinstance(part, str) and part in ann.model_fields:
+            ann = ann.model_fields[part].annotation
+        elif not isinstance(part, int):
+            return []
+    return []
+
+
 def format_errors(err: ValidationError, model: type[BaseModel] | None = None) -> str:
     """One line per problem: the dotted field, what is wrong, and what is allowed."""
     lines = []
@@ -232,6 +258,10 @@ def format_errors(err: ValidationError, model: type[BaseModel] | None = None) ->
         msg = e["msg"]
         if e["type"] == "extra_forbidden":
             msg = "unknown field (check the spelling; `sphkit schema` lists the allowed ones)"
+            known = _field_names_at(model, list(e["loc"][:-1])) if model is not None else []
+            guess = difflib.get_close_matches(str(e["loc"][-1]), known, 1)
+            if guess:
+                msg = f"unknown field; did you mean {'.'.join([*map(str, e['loc'][:-1]), guess[0]])!r}?"
         ctx = e.get("ctx") or {}
         allowed = ""
         for k in ("ge", "gt", "le", "lt"):
