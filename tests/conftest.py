@@ -57,3 +57,18 @@ def still_water(n: int = 12, **physics) -> dict:
         "time": {"t_end": 0.01},
         "output": {"snapshots": 2, "pictures": 0},
     }
+
+
+def periodic_box(n: int = 10) -> dict:
+    """A uniform periodic box of fluid at rest with the user plugin push_plugin.py named."""
+    return {
+        "name": "push_box", "dimension": 2,
+        "domain": {"lo": [0, 0], "hi": [1, 1], "periodic": [True, True]},
+        "resolution": {"nx": n, "kernel": "cubic_spline"},
+        "phases": {"fluid": {"rho0": 1.0, "sound_speed": 10.0}},
+        "bodies": [{"shape": "box", "lo": [0, 0], "hi": [1, 1], "phase": "fluid"}],
+        "plugins": ["push_plugin.py"],
+        "physics": {"push": {"acceleration": 3.0}},
+        "time": {"t_end": 0.05},
+        "output": {"snapshots": 1, "pictures": 0},
+    }

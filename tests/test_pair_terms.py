@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import ROOT, case_from, run_case_file, run_raw
+from conftest import ROOT, case_from, periodic_box, run_case_file, run_raw
 from sphkit.api import Field, PairTerm, Physics, hookimpl
 from sphkit.kernels import evaluate
 from sphkit.simulation import Simulation
@@ -19,27 +19,13 @@ def readme_plugin() -> str:
     return re.search(r"```python\n(.*?)```", section, re.S).group(1)
 
 
-def periodic_box(n=12):
-    return {
-        "name": "push_box", "dimension": 2,
-        "domain": {"lo": [0, 0], "hi": [1, 1], "periodic": [True, True]},
-        "resolution": {"nx": n, "kernel": "cubic_spline"},
-        "phases": {"fluid": {"rho0": 1.0, "sound_speed": 10.0}},
-        "bodies": [{"shape": "box", "lo": [0, 0], "hi": [1, 1], "phase": "fluid"}],
-        "plugins": ["push_plugin.py"],
-        "physics": {"push": {"acceleration": 3.0}},
-        "time": {"t_end": 0.05},
-        "output": {"snapshots": 1, "pictures": 0},
-    }
-
-
 def test_readme_plugin_runs_inside_the_generated_loop(tmp_path):
     """The README's example, word for word: its term joins the momentum pass, and every
     particle of a uniform periodic lattice gains a t rho_SPH/rho, with rho_SPH the kernel
     density summed here by brute force (5e-5 below rho on this lattice, so a term that dropped
     the self contribution or a neighbour would fail)."""
     (tmp_path / "push_plugin.py").write_text(readme_plugin())
-    raw = periodic_box()
+    raw = periodic_box(12)
     plan = case_from(raw, base_dir=tmp_path)
     passes = dict(plan.passes)
     assert "push.push" in passes["rates#1"] and "momentum.pressure_viscosity" in passes["rates#1"]

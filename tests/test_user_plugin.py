@@ -4,7 +4,7 @@ import textwrap
 import numpy as np
 import yaml
 
-from conftest import run_raw
+from conftest import periodic_box, run_raw
 from sphkit.cli import main
 
 PLUGIN = textwrap.dedent('''
@@ -33,20 +33,6 @@ PLUGIN = textwrap.dedent('''
     def sphkit_physics():
         return [Push]
 ''')
-
-
-def periodic_box():
-    return {
-        "name": "push_box", "dimension": 2,
-        "domain": {"lo": [0, 0], "hi": [1, 1], "periodic": [True, True]},
-        "resolution": {"nx": 10, "kernel": "cubic_spline"},
-        "phases": {"fluid": {"rho0": 1.0, "sound_speed": 10.0}},
-        "bodies": [{"shape": "box", "lo": [0, 0], "hi": [1, 1], "phase": "fluid"}],
-        "plugins": ["push_plugin.py"],
-        "physics": {"push": {"acceleration": 3.0}},
-        "time": {"t_end": 0.05},
-        "output": {"snapshots": 1, "pictures": 0},
-    }
 
 
 def test_case_plugin_from_file_is_loaded_and_runs(tmp_path):

@@ -30,9 +30,6 @@ import numba
 
 from .terms import BoundTerm, Namespace, Source
 
-SIDES = ("fluid", "wall")
-
-
 def cache_dir() -> Path:
     base = os.environ.get("SPHKIT_CACHE_DIR")
     if base:
@@ -52,10 +49,6 @@ class TermUse:
     writes: set[str]       # fields assigned (by finish)
     adds: set[str]         # "rate:<field>" added to (commutative: no ordering between adders)
     widths: list[tuple[str, int]]  # into target -> number of values
-
-    @property
-    def n_values(self) -> int:
-        return sum(w for _, w in self.widths) if self.widths else self.bound.term.sums
 
 
 def resolve(bound: BoundTerm, ns: Namespace, field_width) -> TermUse:
@@ -142,7 +135,7 @@ def generate(uses: list[TermUse], dim: int, kernel: int, periodic: tuple[bool, .
     for name in fixed:
         args.pop(name, None)
     arg_names = sorted(args)
-    I1, I2, I3, I4, I5 = (" " * (4 * k) for k in range(1, 6))
+    I1, I2, I3 = (" " * (4 * k) for k in range(1, 4))
     lines: list[str] = []
     body: list[str] = []
 

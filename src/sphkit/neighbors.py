@@ -1,6 +1,6 @@
 """Cell-list neighbour search: counting sort into cells, then a CSR list of pairs.
 
-The list is a gather list (each particle stores all its neighbours, except that with `fixed`
+The list is a gather list (each particle stores all its neighbours, except that with `mobile`
 set two fixed particles are not paired: no relation needs wall-wall pairs), so every physics
 loop is a `prange` over particles with no atomics. It stores only the neighbour indices: the
 generated pair loops (sphkit.loops) compute r_ab = x_a - x_b (minimum image on periodic
@@ -147,7 +147,7 @@ def _capacity(cell_of, ncell, periodic, counts, dim, slots):
 
 @njit(parallel=True, cache=True)
 def _scan_pairs(x, lo, hi, ncell, periodic, starts, order, cell_of, radius, slots, padded, nnb,
-                fixed, skip_fixed):
+                mobile, skip_fixed):
     """Visit the 3^d cells around each particle and store its pairs from slots[i] on; with
     skip_fixed, pairs of two fixed particles (wall-wall: no relation uses them) are left out."""
     n, dim = x.shape
@@ -174,7 +174,7 @@ def _scan_pairs(x, lo, hi, ncell, periodic, starts, order, cell_of, radius, slot
                     cell = kx + nx * (ky + ny * kz)
                     for k in range(starts[cell], starts[cell + 1]):
                         j = order[k]
-                        if j == i or (skip_fixed and fixed[i] and fixed[j]):
+                        if j == i or (skip_fixed and mobile[i] == 0 and mobile[j] == 0):
                             continue
                         r2 = 0.0
                         for a in range(dim):
@@ -255,8 +255,8 @@ class NeighborList:
     idx: np.ndarray = field(default=None)
     npairs: int = 0
     skin: float = 0.0  # [m], beyond the support 2h
-    #: int8 per particle, 1 = fixed; when set, pairs of two fixed particles are not listed
-    fixed: np.ndarray | None = None
+    #: the particles' `mobile` field (0 = fixed); when set, two fixed particles are not paired
+    mobile: np.ndarray | None = None
     builds: int = 0
     refreshes: int = 0
     _x_ref: np.ndarray = field(default=None, repr=False)
@@ -372,9 +372,10 @@ class NeighborList:
         bound = _capacity(self._cell_of, g.ncell, g.periodic, self._counts, x.shape[1], self._slots)
         if self._padded is None or self._padded.size < bound:
             self._padded = np.empty(int(bound * 1.25) + 16, dtype=np.int32)
-        fixed = self.fixed if self.fixed is not None else np.zeros(n, dtype=np.int8)
+        skip = self.mobile is not None
+        mobile = self.mobile if skip else self._slots[:0].astype(np.int8)  # unused without skip
         _scan_pairs(x, g.lo, g.hi, g.ncell, g.periodic, self._starts, self._order, self._cell_of,
-                    self.radius, self._slots, self._padded, self._nnb, fixed, self.fixed is not None)
+                    self.radius, self._slots, self._padded, self._nnb, mobile, skip)
         total = int(self._nnb.sum())
         if self.idx is None or self.idx.size < total:
             self._allocate_pairs(int(total * 1.25) + 16)  # headroom: rebuilds rarely allocate

@@ -136,13 +136,15 @@ class Simulation:
         P = self.particles
         ns = Namespace(P.fields, set(P.rates), set(self.phases.arrays))
         t0 = time.perf_counter()
-        self.loops, _ = build_loops(bound_terms(list(self.physics.values()), self.scene), ns,
+        bound = bound_terms(list(self.physics.values()), self.scene)
+        self._term_plugins = sorted({b.plugin for b in bound})
+        self.loops, _ = build_loops(bound, ns,
                                     field_widths(P.fields, self.dim), self.dim, self.kernel,
                                     tuple(self.case.domain.periodic or [False] * self.dim))
         self.timers["loops (load)"] = time.perf_counter() - t0
 
     def _pair_args(self) -> dict:
-        return {name: phys.pair_args(self) for name, phys in self.physics.items()}
+        return {name: self.physics[name].pair_args(self) for name in self._term_plugins}
 
     def _run_loops(self, hook: str) -> None:
         if self.loops.has(hook):
@@ -154,7 +156,7 @@ class Simulation:
         t0 = time.perf_counter()
         # no relation pairs two walls: the list leaves wall-wall pairs out (hand-written
         # loops see fluid-fluid, fluid-wall and wall-fluid pairs)
-        self.nbrs.fixed = 1 - P["mobile"]
+        self.nbrs.mobile = P["mobile"]  # a reference: resize may have replaced the array
         self.nbrs.update(P["x"])
         self.timers["neighbors"] += time.perf_counter() - t0
         P.zero_rates()

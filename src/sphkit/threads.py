@@ -44,6 +44,7 @@ class Tuner:
         self.window, self.window_s, self.period_s, self.warmup = window, window_s, period_s, warmup
         self.base_period_s = period_s
         self.samples: dict[int, list[float]] = {k: [] for k in self.options}
+        self.totals: dict[int, float] = {k: 0.0 for k in self.options}  # sum of each window
         self.probing = False
         self.last_probe = -float("inf")  # the first probe as soon as a window is measured
         self.switches = 0
@@ -54,11 +55,13 @@ class Tuner:
         self.steps += 1
         if not self.enabled or self.steps <= self.warmup:
             return
-        mine = self.samples[self.current]
+        k = self.current
+        mine = self.samples[k]
         mine.append(seconds)
-        while len(mine) > self.window and sum(mine[1:]) >= self.window_s:
-            del mine[0]  # keep the latest window: >= `window` steps and >= `window_s` seconds
-        full = len(mine) >= self.window and sum(mine) >= self.window_s
+        self.totals[k] += seconds
+        while len(mine) > self.window and self.totals[k] - mine[0] >= self.window_s:
+            self.totals[k] -= mine.pop(0)  # the latest window: >= `window` steps, >= `window_s` s
+        full = len(mine) >= self.window and self.totals[k] >= self.window_s
         now = time.perf_counter()
         if self.probing:
             if full:
@@ -78,6 +81,7 @@ class Tuner:
             self.probing = True
             other = self.options[1] if self.current == self.options[0] else self.options[0]
             self.samples[other] = []
+            self.totals[other] = 0.0
             self._use(other)
 
     def _use(self, k: int) -> None:
