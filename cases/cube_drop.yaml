@@ -14,6 +14,6 @@ bodies:
   - {name: air, shape: box, lo: [-1.0e-3, -1.0e-3, -1.0e-3], hi: [1.0e-3, 1.0e-3, 1.0e-3], phase: gas}
   - {name: cube, shape: box, lo: [-0.5e-3, -0.5e-3, -0.5e-3], hi: [0.5e-3, 0.5e-3, 0.5e-3], phase: liquid}
 analysis:
-  drop_check: {phase: liquid, radius: 6.2035e-4}
+  drop_check: {phase: liquid}  # R from the drop's own volume
 time: {t_end: 3.0e-3}
 output: {snapshots: 4, pictures: 2, color_by: phase}

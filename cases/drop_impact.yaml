@@ -19,8 +19,6 @@ bodies:
      velocity: [0.0, -2.0], pressure: 1752.0}  # p_background + sigma/R
   - {name: floor, shape: box, role: wall, lo: [-2.0e-4, -1.25e-5], hi: [2.0e-4, 0.0]}
   - {name: lid, shape: box, role: wall, lo: [-2.0e-4, 7.0e-5], hi: [2.0e-4, 8.25e-5]}
-physics:
-  momentum: {interface_repulsion: 0.1}
 analysis:
   impact_spreading: {phase: liquid}  # D and U from the drop body
 time: {t_end: 7.5e-5}

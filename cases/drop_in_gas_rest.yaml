@@ -16,15 +16,8 @@ phases:
   gas: {p_background: 1000.0}
 bodies:
   - {name: air, shape: box, lo: [-5.0e-5, -5.0e-5], hi: [5.0e-5, 5.0e-5], phase: gas}
-  - {name: drop, shape: circle, center: [0.0, 0.0], radius: 2.5e-5, phase: liquid,
-     pressure: 1752.0}  # p_background + sigma/R
-physics:
-  # a repulsion of 0.1 p_background between the phases: without it this low-viscosity drop
-  # (Oh = 0.02) sheds particles into the gas within 2 capillary times (measured). Scanned on
-  # this case (10 capillary times): 0.05 / 0.1 / 0.25 / 0.5 give Laplace-jump errors
-  # 8.2 / 3.9 / 5.8 / 18 % and centroid drifts 1.0 / 0.003 / 1.9 / 0.5 % of R.
-  momentum: {interface_repulsion: 0.1}
+  - {name: drop, shape: circle, center: [0.0, 0.0], radius: 2.5e-5, phase: liquid}
 analysis:
-  drop_check: {phase: liquid, radius: 2.5e-5}
+  drop_check: {phase: liquid}  # R from the drop's own volume
 time: {t_end: 2.4e-4}
 output: {snapshots: 10, pictures: 3, color_by: phase}

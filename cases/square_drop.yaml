@@ -18,6 +18,6 @@ bodies:
 physics:
   continuity: {delta: 0.1}
 analysis:
-  drop_check: {phase: liquid, radius: 5.6419e-4}
+  drop_check: {phase: liquid}  # R from the drop's own volume (L/sqrt(pi) = 0.564 mm at rho0)
 time: {t_end: 5.0e-3}
 output: {snapshots: 10, pictures: 3, color_by: phase}

@@ -43,6 +43,9 @@ from sphkit.api import Field, PairTerm, PhaseProperty, Physics, PluginConfig, ho
 from sphkit.operators import component, dot_diff, dot_r
 
 FORMS = {"seed": 0, "monaghan": 1, "tic": 2, "hu_adams": 3}
+#: default interface repulsion, as a fraction of the scene's Laplace pressure sigma / R_L
+#: (measured choice; docs/multiphase.md, "interface repulsion")
+AUTO_REPULSION = 0.14
 
 
 class MomentumConfig(PluginConfig):
@@ -51,9 +54,11 @@ class MomentumConfig(PluginConfig):
                             "or hu_adams (multiphase volume form); auto: hu_adams with two fluid phases, else seed")
     alpha: float = F(0.0, ge=0.0, le=2.0, description="Monaghan artificial viscosity alpha")
     eta: float = F(0.01, gt=0.0, le=0.1, description="regulariser eta / h^2")
-    interface_repulsion: float = F(0.0, ge=0.0, le=10.0,
-                                   description="hu_adams form: extra pressure eps * p_background between "
-                                               "particles of different phases (keeps the phases from mixing)")
+    interface_repulsion: float | None = F(
+        None, ge=0.0, le=10.0,
+        description="hu_adams form: extra pressure eps * sigma / R_L between particles of different phases "
+                    "(R_L: half the smallest extent of a liquid with surface tension); none: "
+                    f"{AUTO_REPULSION} where a liquid with surface tension meets another fluid phase, else 0")
     wall_pressure: Literal["own", "extrapolated"] = F(
         "own", description="hu_adams form next to walls: own, the particle's pressure carried hydrostatically "
                            "to the wall particle; extrapolated, the wall's Adami pressure (mixes the phases at a contact line)")
@@ -203,7 +208,37 @@ class Momentum(Physics):
         self.mu = np.nan_to_num(sim.phases["mu"])
         self.nu_max = self._nu_max(sim.scene.phases)
         self.form = FORMS[self.resolved_form(sim.scene)]
-        self.p_interface = self.config.interface_repulsion * float(np.max(np.abs(sim.phases["p_r"])))
+        self.p_interface = self.interface_pressure(sim.scene)[0] if self.form == FORMS["hu_adams"] else 0.0
+
+    def interface_pressure(self, scene) -> tuple[float, str]:
+        """(p_int, why): eps sigma / R_L, R_L half the smallest extent of a liquid with sigma.
+
+        A stabilising term whose strength follows from the scene: the interface noise it damps
+        is driven by the capillary pressure sigma / R_L. By default it is on only where that
+        noise is under-damped at the kernel scale, Oh_h = mu / sqrt(rho sigma h) < 1 (water at
+        h = 65 um: 0.015; the viscous square drop: 3.9, where the repulsion raised the gas's
+        spurious speed from 0.13 to 5.4 sigma/mu, measured in docs/multiphase.md)."""
+        capillary = []
+        for name in scene.fluid_phases:
+            props = scene.phases[name]
+            sigma = props.get("sigma") or 0.0
+            if sigma > 0 and name in scene.phase_extent and len(scene.fluid_phases) > 1:
+                r_l = 0.5 * float(np.min(scene.phase_extent[name]))
+                oh_h = (props.get("mu") or 0.0) / np.sqrt(props["rho0"] * sigma * scene.h)
+                capillary.append((sigma / r_l, name, r_l, oh_h))
+        eps = self.config.interface_repulsion
+        if not capillary:
+            return 0.0, "off: no liquid with surface tension next to another fluid phase"
+        p_cap, name, r_l, oh_h = max(capillary)
+        why = f"sigma/R_L = {p_cap:.4g} Pa of {name} (R_L = {r_l:.3g} m)"
+        if eps is None:
+            if oh_h >= 1.0:
+                return 0.0, (f"off by default: the kernel-scale Ohnesorge number mu/sqrt(rho sigma h) of "
+                             f"{name} is {oh_h:.3g} >= 1, viscosity damps the interface noise")
+            eps = AUTO_REPULSION
+            why = (f"on by default: the kernel-scale Ohnesorge number mu/sqrt(rho sigma h) of {name} is "
+                   f"{oh_h:.3g} < 1, capillary noise at the kernel scale is not damped; " + why)
+        return eps * p_cap, f"{eps:g} x {why}"
 
     def resolved_form(self, scene) -> str:
         form = self.config.pressure_form
@@ -216,7 +251,11 @@ class Momentum(Physics):
         note = f"pressure/viscous form: {form}"
         if form == "hu_adams" and scene.n_wall:
             note += f"; wall pressure: {self.config.wall_pressure}"
-        return [note]
+        notes = [note]
+        if form == "hu_adams":
+            p_int, why = self.interface_pressure(scene)
+            notes.append(f"interface repulsion {p_int:.4g} Pa = {why}" if p_int > 0 else f"interface repulsion {why}")
+        return notes
 
     def pair_terms(self, scene):
         multiphase = self.resolved_form(scene) == "hu_adams"

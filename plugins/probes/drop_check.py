@@ -1,9 +1,10 @@
 """Checks of a drop in a gas: shape, Laplace pressure jump, spurious currents, stability.
 
-Metrics at the end (R: the expected radius, sigma and mu of the drop's phase):
+Metrics at the end (R: the radius of a circle/sphere of the drop's own volume sum m/rho, unless
+the case gives `radius`; sigma and mu of the drop's phase):
   radius_error       radius from the second moment of the drop, sqrt(2 <|x - x_c|^2>) in 2D
-                     (sqrt(5/3 <..>) in 3D), against R
-  shape_deviation    std of the outermost particles' distances from x_c, over R
+                     (sqrt(5/3 <..>) in 3D), against R (an unrelaxed square reads 2.3 % high)
+  shape_deviation    std of the outermost particles' distances from x_c, over R (a square: 0.1)
   pressure_jump      mean p inside |x - x_c| < R/2 minus mean p of the gas beyond R + 3h,
                      against sigma/R (2D) or 2 sigma/R (3D)
   spurious_speed     max |u| of the fluid at the end, in units of sigma/mu (reference 0)
@@ -25,10 +26,28 @@ from sphkit.operators import kinetic_energy_and_max_speed
 
 class DropCheckConfig(PluginConfig):
     phase: str = F(description="the drop's phase")
-    radius: float = F(gt=0.0, description="expected radius R [m] (a square of side L relaxes to L/sqrt(pi))")
+    radius: float | None = F(None, gt=0.0, description="expected radius R [m]; none: from the drop's own "
+                                                       "volume sum m/rho at the end")
     radius_tolerance: float = F(0.02, gt=0.0)
     pressure_tolerance: float = F(0.05, gt=0.0)
     spurious_tolerance: float = F(1e-3, gt=0.0, description="goal for max |u| mu / sigma")
+
+
+def volume_radius(volumes: np.ndarray, dim: int) -> float:
+    """Radius of the circle (2D) or sphere (3D) of the given total volume."""
+    v = float(np.sum(volumes))
+    return math.sqrt(v / math.pi) if dim == 2 else (3.0 * v / (4.0 * math.pi)) ** (1.0 / 3.0)
+
+
+def shape_metrics(x: np.ndarray, m: np.ndarray, volumes: np.ndarray, dim: int, dx: float) -> tuple[float, float, float]:
+    """(R from the volume, radius from the second moment, std of the outer particles' distances / R)."""
+    xc = np.average(x, axis=0, weights=m)
+    d = np.linalg.norm(x - xc, axis=1)
+    R = volume_radius(volumes, dim)
+    moment = float(np.mean(d ** 2))
+    radius = math.sqrt(2.0 * moment) if dim == 2 else math.sqrt(5.0 / 3.0 * moment)
+    outer = d > radius - 1.5 * dx
+    return R, radius, float(np.std(d[outer]) / R) if outer.any() else float("nan")
 
 
 class DropCheck(Physics):
@@ -69,11 +88,10 @@ class DropCheck(Physics):
         drop = self._drop(sim)
         xc = self._centroid(sim)
         d = np.linalg.norm(P["x"] - xc, axis=1)
-        R = c.radius
-        moment = np.mean(d[drop] ** 2)
-        radius = math.sqrt(2.0 * moment) if sim.dim == 2 else math.sqrt(5.0 / 3.0 * moment)
-        outer = drop & (d > radius - 1.5 * sim.dx)
-        shape = float(np.std(d[outer]) / R) if outer.any() else float("nan")
+        R_vol, radius, shape = shape_metrics(P["x"][drop], P["m"][drop], P["m"][drop] / P["rho"][drop],
+                                             sim.dim, sim.dx)
+        R = c.radius if c.radius is not None else R_vol
+        shape *= R_vol / R
         inside = drop & (d < 0.5 * R)
         gas = (P["mobile"] == 1) & (P["phase"] != self.k) & (d > R + 3 * sim.h)
         jump = float(P["p"][inside].mean() - P["p"][gas].mean()) if inside.any() and gas.any() else float("nan")

@@ -1,0 +1,134 @@
+"""Mode-2 oscillation of a drop in a gas against the inviscid linear theory.
+
+The deformation is the mass-weighted second-moment anisotropy of the drop about its centre,
+
+    e(t) = (<dx^2> - <dy^2>) / (<dx^2> + <dy^2>),
+
+a sum over every drop particle (no single particle decides it). Its zero crossings give the
+period; the peaks of |e| give the damping rate. (Escaped particles: analysis.drop_check.) Reference (R from the drop's own area or
+volume, sum m/rho):
+
+    2D (a cylinder):   omega^2 = n (n^2 - 1) sigma / ((rho_l + rho_g) R^3)
+    3D (Lamb 1932):    omega^2 = n (n-1)(n+1)(n+2) sigma / (((n+1) rho_l + n rho_g) R^3)
+
+with n = 2. The viscous decay rate is reported against the liquid-only irrotational estimate
+gamma = 2 n (n-1) nu_l / R^2 (2D) or (n-1)(2n+1) nu_l / R^2 (3D, Lamb), for orientation:
+the gas and the boundary layer at the interface add to it.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from pydantic import Field as F
+
+from sphkit.api import Physics, PluginConfig, hookimpl
+
+
+class DropOscillationConfig(PluginConfig):
+    phase: str = F(description="the drop's phase")
+    gas: str | None = F(None, description="the surrounding phase (default: the other fluid phase)")
+    period_tolerance: float = F(0.03, gt=0.0, description="goal for the period's relative error")
+
+
+def anisotropy(x: np.ndarray, m: np.ndarray) -> float:
+    """(<dx^2> - <dy^2>) / (<dx^2> + <dy^2>) about the mass centre."""
+    xc = np.average(x, axis=0, weights=m)
+    d = x - xc
+    sx = float(np.average(d[:, 0] ** 2, weights=m))
+    sy = float(np.average(d[:, 1] ** 2, weights=m))
+    return (sx - sy) / (sx + sy)
+
+
+def period_from_crossings(t: np.ndarray, e: np.ndarray) -> tuple[float, int]:
+    """Mean period from the interpolated zero crossings of e (two per period); nan if < 3."""
+    s = np.sign(e)
+    idx = np.nonzero(s[:-1] * s[1:] < 0)[0]
+    if len(idx) < 3:
+        return float("nan"), len(idx)
+    tc = t[idx] - e[idx] * (t[idx + 1] - t[idx]) / (e[idx + 1] - e[idx])
+    return float(2.0 * (tc[-1] - tc[0]) / (len(tc) - 1)), len(tc)
+
+
+def decay_rate(t: np.ndarray, e: np.ndarray) -> float:
+    """Fitted exponential rate of the peaks of |e| between zero crossings; nan if < 2 peaks."""
+    s = np.sign(e)
+    cuts = np.nonzero(s[:-1] * s[1:] < 0)[0]
+    if len(cuts) < 3:
+        return float("nan")
+    peaks_t, peaks_e = [], []
+    for i0, i1 in zip(cuts[:-1], cuts[1:]):
+        j = i0 + int(np.argmax(np.abs(e[i0:i1 + 1])))
+        peaks_t.append(t[j])
+        peaks_e.append(abs(e[j]))
+    if len(peaks_e) < 2:
+        return float("nan")
+    return float(-np.polyfit(peaks_t, np.log(peaks_e), 1)[0])
+
+
+class DropOscillation(Physics):
+    name = "drop_oscillation"
+    stage = "analysis"
+    section = "analysis"
+    summary = "mode-2 drop oscillation: period and damping against linear theory"
+    Config = DropOscillationConfig
+
+    def setup(self, sim):
+        self.k = self.phase_index(sim, self.config.phase)
+        self.t: list[float] = []
+        self.e: list[float] = []
+        self.after_step(sim)
+
+    def _drop(self, sim):
+        P = sim.particles
+        return (P["phase"] == self.k) & (P["mobile"] == 1)
+
+    def after_step(self, sim):
+        P = sim.particles
+        sel = self._drop(sim)
+        self.t.append(sim.t)
+        self.e.append(anisotropy(P["x"][sel], P["m"][sel]))
+
+    def reference(self, sim) -> tuple[float, float, float]:
+        """(R from the drop's own volume, omega, gamma) of the theory above."""
+        P = sim.particles
+        sel = self._drop(sim)
+        vol = float(np.sum(P["m"][sel] / P["rho"][sel]))
+        R = math.sqrt(vol / math.pi) if sim.dim == 2 else (3.0 * vol / (4.0 * math.pi)) ** (1.0 / 3.0)
+        liquid = sim.scene.phases[self.config.phase]
+        gas_name = self.config.gas or next(p for p in sim.scene.fluid_phases if p != self.config.phase)
+        rho_l, rho_g = liquid["rho0"], sim.scene.phases[gas_name]["rho0"]
+        sigma, nu = liquid.get("sigma") or 0.0, (liquid.get("mu") or 0.0) / rho_l
+        n = 2
+        if sim.dim == 2:
+            omega2 = n * (n * n - 1) * sigma / ((rho_l + rho_g) * R ** 3)
+            gamma = 2.0 * n * (n - 1) * nu / R ** 2
+        else:
+            omega2 = n * (n - 1) * (n + 1) * (n + 2) * sigma / (((n + 1) * rho_l + n * rho_g) * R ** 3)
+            gamma = (n - 1) * (2 * n + 1) * nu / R ** 2
+        return R, math.sqrt(omega2), gamma
+
+    def diagnostics(self, sim):
+        cfg = self.config
+        t, e = np.array(self.t), np.array(self.e)
+        R, omega, gamma = self.reference(sim)
+        period_ref = 2.0 * math.pi / omega
+        period, crossings = period_from_crossings(t, e)
+        rate = decay_rate(t, e)
+        return {
+            "period": {"value": period, "reference": period_ref,
+                       "error": abs(period - period_ref) / period_ref, "tolerance": cfg.period_tolerance},
+            "damping_rate": {"value": rate, "reference": gamma,
+                             "error": abs(rate - gamma) / gamma if gamma > 0 else float("nan"),
+                             "tolerance": float("nan")},
+            "zero_crossings": {"value": crossings, "reference": float("nan"), "error": float("nan"),
+                               "tolerance": float("nan")},
+        }
+
+    def series(self):
+        return {"t": np.array(self.t), "anisotropy": np.array(self.e)}
+
+
+@hookimpl
+def sphkit_physics():
+    return [DropOscillation]

@@ -1,0 +1,81 @@
+"""The liquid-gas interface: probes that can tell right from wrong, the interface repulsion
+that follows from the scene, and a low-viscosity drop that oscillates and holds together."""
+import math
+
+import numpy as np
+import pytest
+
+from conftest import case_from, run_case_file
+from sphkit.plan import format_plan
+from sphkit_plugins.probes.drop_check import shape_metrics
+from sphkit_plugins.probes.drop_oscillation import anisotropy, decay_rate, period_from_crossings
+
+
+def lattice(inside, dx: float, half: float) -> np.ndarray:
+    g = np.arange(-half + dx / 2, half, dx)
+    x = np.array([(a, b) for a in g for b in g])
+    return x[inside(x)]
+
+
+def test_shape_metrics_tell_an_unrelaxed_square_from_a_circle():
+    """R from the drop's own area: the disc passes, the square of the same area fails both."""
+    dx, R = 0.02, 1.0
+    disc = lattice(lambda x: np.hypot(x[:, 0], x[:, 1]) < R, dx, 1.5)
+    L = R * math.sqrt(math.pi)
+    square = lattice(lambda x: (np.abs(x[:, 0]) < L / 2) & (np.abs(x[:, 1]) < L / 2), dx, 1.5)
+    for x in (disc, square):
+        assert len(x) * dx * dx == pytest.approx(math.pi * R * R, rel=0.02)
+    for x, ok in ((disc, True), (square, False)):
+        m, v = np.ones(len(x)), np.full(len(x), dx * dx)
+        R_vol, radius, shape = shape_metrics(x, m, v, 2, dx)
+        assert R_vol == pytest.approx(R, rel=0.01)
+        radius_error = abs(radius - R_vol) / R_vol
+        assert (radius_error < 0.01) == ok      # square: 2.3 % (L/sqrt(3) against L/sqrt(pi))
+        assert (shape < 0.02) == ok             # square: about 0.1
+
+
+def test_oscillation_estimators_on_known_signals():
+    t = np.linspace(0.0, 10.0, 4001)
+    e = 0.1 * np.exp(-0.05 * t) * np.cos(2 * np.pi * t / 2.5)
+    period, crossings = period_from_crossings(t, e)
+    assert period == pytest.approx(2.5, rel=1e-3)
+    assert crossings == 8
+    assert decay_rate(t, e) == pytest.approx(0.05, rel=0.05)
+    still = 0.01 * np.exp(-t)              # a drop that does not oscillate has no period
+    assert math.isnan(period_from_crossings(t, still)[0])
+    x = np.array([[1.0, 0.0], [-1.0, 0.0], [0.0, 0.5], [0.0, -0.5]])
+    assert anisotropy(x, np.ones(4)) == pytest.approx((1 - 0.25) / (1 + 0.25))
+
+
+def test_interface_repulsion_follows_the_scene(case_raw):
+    """eps sigma / R_L where the kernel-scale Ohnesorge number is below 1, off where viscosity
+    damps the interface noise, and always what the case says when it says it."""
+    water = case_from(case_raw("drop_oscillation.yaml"))
+    sigma = water.scene.phases["liquid"]["sigma"]  # 0.0728 N/m, the seed's table
+    p_int, why = water.physics_named("momentum").interface_pressure(water.scene)
+    assert p_int == pytest.approx(0.14 * sigma / 5.0e-4, rel=1e-6)
+    assert "on by default" in why and "Ohnesorge" in why
+    assert "interface repulsion" in format_plan(water)
+
+    viscous = case_from(case_raw("square_drop.yaml"))
+    p_int, why = viscous.physics_named("momentum").interface_pressure(viscous.scene)
+    assert p_int == 0.0 and "off by default" in why
+
+    given = case_from(case_raw("square_drop.yaml", physics__momentum__interface_repulsion=0.05))
+    p_int, _ = given.physics_named("momentum").interface_pressure(given.scene)
+    assert p_int == pytest.approx(0.05 * sigma / 5.0e-4, rel=1e-6)
+
+
+@pytest.mark.parametrize("repulsion, holds", [(None, True), (0.0, False)])
+def test_low_viscosity_drop_oscillates_and_holds_together(repulsion, holds, tmp_path):
+    """Water drop, Oh = 0.005, 8 particles per diameter, 2.4 periods. At the defaults: no
+    escaped particle, period within 10 % of omega^2 = 6 sigma/((rho_l + rho_g) R^3) (measured
+    7.8 %). Without the repulsion the same drop sheds particles (measured: 7, period 53 % off)."""
+    sets = ["resolution.nx=16", "time.t_end=8e-3", "output.snapshots=1"]
+    if repulsion is not None:
+        sets.append(f"physics.momentum.interface_repulsion={repulsion}")
+    res = run_case_file("drop_oscillation.yaml", tmp_path, *sets)
+    m = res.metrics
+    assert res.summary["status"] == "completed"
+    ok = m["escaped_particles"]["value"] == 0 and m["period"]["error"] < 0.10
+    assert ok == holds, {k: m[k]["value"] for k in ("escaped_particles", "period")}
