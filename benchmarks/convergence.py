@@ -72,6 +72,11 @@ STUDIES: dict[str, Study] = {
                             dx_levels((6.25e-5, 5.0e-5, 4.0e-5), 5.0e-4), ("contact_angle_deg",),
                             ("--set", f"physics.surface_tension.contact_angle={a}"), per="R")
        for a in (60, 90, 120)},
+    **{name: Study(case, title, dx_levels((0.0146, 0.0104, 0.0073), 0.146),
+                   ("front_mean_error", "front_max_error"), ("--set", "time.t_end=0.26"), per="a")
+       for name, case, title in (
+           ("dam_break", "dam_break.yaml", "dam break, water only (Koshizuka & Oka front, T <= 3)"),
+           ("dam_break_air", "dam_break_air.yaml", "dam break with air, density ratio 833 (front, T <= 3)"))},
 }
 
 
@@ -151,7 +156,8 @@ def table(name: str) -> list[str]:
 
 def plot(names: list[str]) -> None:
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    main = {"osc": "period", "rest": "pressure_jump", "square": "pressure_jump", "sessile": "contact_angle_deg"}
+    main = {"osc": "period", "rest": "pressure_jump", "square": "pressure_jump", "sessile": "contact_angle_deg",
+            "dam_break": "front_mean_error"}
     for name in names:
         s = STUDIES[name]
         key = next(v for k, v in main.items() if name.startswith(k))
@@ -164,7 +170,7 @@ def plot(names: list[str]) -> None:
                 ys.append(err)
         if xs:
             ax.loglog(xs, ys, "o-", label=f"{name}: {key}")
-    ax.set_xlabel("particles per drop diameter (sessile: per radius)")
+    ax.set_xlabel("particles per drop diameter (sessile: per radius; dam break: per column width)")
     ax.set_ylabel("relative error")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)

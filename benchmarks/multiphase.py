@@ -23,7 +23,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
 WORK = ROOT / "benchmarks" / "work" / "multiphase"
-WATER = ["--set", "materials.pair=water/air", "--set", "bodies.1.pressure=3912.0"]
+WATER = ["--set", "materials.pair=water/air"]
 SEED = ["--set", "physics.momentum.pressure_form=seed", "--set", "physics.continuity.form=mass"]
 RUNS = {
     "rest_io": ("drop_in_gas_rest.yaml", []),
@@ -117,14 +117,10 @@ def main() -> None:
     fig.tight_layout()
     fig.savefig(DOCS / "multiphase_drop_at_rest_ke.png")
     plt.close(fig)
-    lines += ["", "The Hu-Adams runs use `physics.momentum.interface_repulsion: 0.1` (in the case file): "
-              "without it the drop sheds particles into the gas within two capillary times (measured "
-              "at 24 particles across the box: 23-40 particles escaped; with artificial viscosity "
-              "alpha = 0.05 instead, 33 escaped). Scanned on the iso-octane drop: repulsion 0.05 / 0.1 / "
-              "0.25 / 0.5 p_background give Laplace-jump errors 8.2 / 3.9 / 5.8 / 18 % and centroid "
-              "drifts 1.0 / 0.003 / 1.9 / 0.5 % of R, none loses a particle. On the viscous square drop "
-              "the repulsion hurts (0.1: spurious speed 4.2 sigma/mu, jump 12 % off at 30 particles per "
-              "side), so it is off by default. The seed's plain form (mass continuity, "
+    lines += ["", "Both drops start from a uniform pressure: the Laplace jump is found, not imposed. The "
+              "Hu-Adams runs use the default interface repulsion, 0.14 sigma/R_L (on because the "
+              "kernel-scale Ohnesorge number is below 1; measurements behind it in "
+              "[interface.md](interface.md)). The seed's plain form (mass continuity, "
               "(p_a + p_b)/(rho_a rho_b)) fails within a few steps at both ratios.",
               "", "![kinetic energy of the drop at rest](multiphase_drop_at_rest_ke.png)", ""]
     for name in ("rest_io", "rest_wa", "rest_io_seed", "rest_wa_seed"):
@@ -209,6 +205,9 @@ def main() -> None:
                                                                     "series_impact_spreading.png")), ""]
     else:
         lines.append(f"not available ({s['status'] if s else 'not run'})")
+    study = DOCS / "multiphase_convergence.md"
+    if study.exists():  # written by benchmarks/convergence.py
+        lines += ["", study.read_text()]
     (DOCS / "multiphase.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 

@@ -79,3 +79,24 @@ def test_low_viscosity_drop_oscillates_and_holds_together(repulsion, holds, tmp_
     assert res.summary["status"] == "completed"
     ok = m["escaped_particles"]["value"] == 0 and m["period"]["error"] < 0.10
     assert ok == holds, {k: m[k]["value"] for k in ("escaped_particles", "period")}
+
+
+@pytest.mark.slow
+def test_low_viscosity_water_drop_over_ten_capillary_times(tmp_path):
+    """20 particles per diameter, 13 ms (about 4 periods): no particle escapes and the period
+    is within 5 % of the 2D theory (measured 3.7 %, docs/multiphase.md)."""
+    res = run_case_file("drop_oscillation.yaml", tmp_path, "output.snapshots=1")
+    m = res.metrics
+    assert m["escaped_particles"]["value"] == 0
+    assert m["period"]["error"] < 0.05
+    assert m["zero_crossings"]["value"] >= 7
+
+
+@pytest.mark.slow
+def test_dam_break_with_air_tracks_the_measured_front(tmp_path):
+    """Density ratio 833, 10 particles per column width, T <= 3: the water's front within 6 %
+    of Koshizuka & Oka on average (measured 4.1 %), and the run stays weakly compressible."""
+    res = run_case_file("dam_break_air.yaml", tmp_path, "resolution.dx=0.0146", "output.snapshots=1")
+    assert res.summary["status"] == "completed"
+    assert res.metrics["front_mean_error"]["error"] < 0.06
+    assert res.summary["guards"]["max_density_deviation"] < 0.05

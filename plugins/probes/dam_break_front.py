@@ -23,13 +23,15 @@ class DamBreakConfig(PluginConfig):
     left_wall: float = F(0.0, description="x of the wall the column leans on [m]")
     t_max: float = F(3.0, gt=0.0, description="compare up to this T = t sqrt(2g/a)")
     tolerance: float = F(0.10, gt=0.0, description="goal for the mean relative error")
+    phase: str | None = F(None, description="the column's phase (needed with air in the tank); none: all fluid")
 
 
 @njit(cache=True)
-def front(x, mobile):
+def front(x, mobile, phase, k):
+    """Largest x of the fluid of phase k (k < 0: any fluid)."""
     z = -1e300
     for i in range(x.shape[0]):
-        if mobile[i] and x[i, 0] > z:
+        if mobile[i] and (k < 0 or phase[i] == k) and x[i, 0] > z:
             z = x[i, 0]
     return z
 
@@ -44,12 +46,14 @@ class DamBreakFront(Physics):
 
     def setup(self, sim):
         self.g = float(np.linalg.norm(sim.gravity))
+        self.k = self.phase_index(sim, self.config.phase) if self.config.phase else -1
         self.samples: list[tuple[float, float]] = []
         self._record(sim)
 
     def _record(self, sim):
         a = self.config.column_width
-        z = front(sim.particles["x"], sim.particles["mobile"]) + 0.5 * sim.dx
+        P = sim.particles
+        z = front(P["x"], P["mobile"], P["phase"], self.k) + 0.5 * sim.dx
         self.samples.append((sim.t * np.sqrt(2 * self.g / a), (z - self.config.left_wall) / a))
 
     def after_step(self, sim):
