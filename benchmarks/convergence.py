@@ -1,7 +1,7 @@
 """Resolution study of the two-phase cases: every case at three resolutions, its error from
 summary.json, the observed order between successive resolutions, and a plot.
 
-    python3 benchmarks/convergence.py              # runs everything (about 40 minutes on 2 cores)
+    python3 benchmarks/convergence.py              # runs everything (about 45 minutes on 2 cores)
     python3 benchmarks/convergence.py --reuse      # only rebuild the tables from finished runs
     python3 benchmarks/convergence.py --only square sessile90
 
@@ -200,7 +200,9 @@ def main() -> None:
     if not args.reuse:
         todo = [(name, label, ov) for name in (args.only or STUDIES)
                 for label, _, ov in STUDIES[name].levels]
-        todo.sort(key=lambda t: -STUDIES[t[0]].levels.index(next(l for l in STUDIES[t[0]].levels if l[0] == t[1])))
+        # finest levels first, the two-phase dam break (the longest run) before all
+        todo.sort(key=lambda t: (t[0] != "dam_break_air",
+                                 -[lv[0] for lv in STUDIES[t[0]].levels].index(t[1])))
         with ThreadPoolExecutor(args.jobs) as pool:
             list(pool.map(lambda t: run(*t), todo))
     plot(list(STUDIES))

@@ -5,8 +5,8 @@
 # from the drop's own area (analysis.drop_oscillation). The low-viscosity drop of the seed's
 # fuels:
 #   --set materials.pair=iso-octane/air --set time.t_end=2.14e-2   (Oh = 0.006, 10 t_c)
-# and at rest with --set parameters.U0=0. The background pressure is about 3 rho_l U_ref^2
-# (U_ref = sqrt(sigma / (rho_l 2R)) = 0.27 m/s), as in the other drop cases.
+# and at rest with --set parameters.U0=0. The background pressure is the automatic
+# 3 rho_l U_ref^2 (U_ref = sqrt(sigma / (rho_l 2R)): water 218 Pa, iso-octane 56 Pa).
 name: drop_oscillation
 description: low-viscosity water drop oscillating in air, mode 2 (2D, density ratio 833)
 dimension: 2
@@ -14,9 +14,6 @@ parameters: {R: 5.0e-4, U0: 0.1}
 domain: {lo: [-1.0e-3, -1.0e-3], hi: [1.0e-3, 1.0e-3], periodic: [true, true]}
 resolution: {nx: 40, h_over_dx: 1.3, kernel: cubic_spline}
 materials: {pair: water/air}
-phases:
-  liquid: {p_background: 200.0}
-  gas: {p_background: 200.0}
 bodies:
   - {name: air, shape: box, lo: [-1.0e-3, -1.0e-3], hi: [1.0e-3, 1.0e-3], phase: gas}
   - {name: drop, shape: circle, center: [0.0, 0.0], radius: 5.0e-4, phase: liquid,

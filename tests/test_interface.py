@@ -53,7 +53,7 @@ def test_interface_repulsion_follows_the_scene(case_raw):
     water = case_from(case_raw("drop_oscillation.yaml"))
     sigma = water.scene.phases["liquid"]["sigma"]  # 0.0728 N/m, the seed's table
     p_int, why = water.physics_named("momentum").interface_pressure(water.scene)
-    assert p_int == pytest.approx(0.14 * sigma / 5.0e-4, rel=1e-6)
+    assert p_int == pytest.approx(0.05 * sigma / 5.0e-4, rel=1e-6)
     assert "on by default" in why and "Ohnesorge" in why
     assert "interface repulsion" in format_plan(water)
 
@@ -61,16 +61,17 @@ def test_interface_repulsion_follows_the_scene(case_raw):
     p_int, why = viscous.physics_named("momentum").interface_pressure(viscous.scene)
     assert p_int == 0.0 and "off by default" in why
 
-    given = case_from(case_raw("square_drop.yaml", physics__momentum__interface_repulsion=0.05))
+    given = case_from(case_raw("square_drop.yaml", physics__momentum__interface_repulsion=0.02))
     p_int, _ = given.physics_named("momentum").interface_pressure(given.scene)
-    assert p_int == pytest.approx(0.05 * sigma / 5.0e-4, rel=1e-6)
+    assert p_int == pytest.approx(0.02 * sigma / 5.0e-4, rel=1e-6)
 
 
 @pytest.mark.parametrize("repulsion, holds", [(None, True), (0.0, False)])
 def test_low_viscosity_drop_oscillates_and_holds_together(repulsion, holds, tmp_path):
     """Water drop, Oh = 0.005, 8 particles per diameter, 2.4 periods. At the defaults: no
     escaped particle, period within 10 % of omega^2 = 6 sigma/((rho_l + rho_g) R^3) (measured
-    7.8 %). Without the repulsion the same drop sheds particles (measured: 7, period 53 % off)."""
+    1.2 % with 0.035 sigma/R, 3.2 % with 0.01). Without the
+    repulsion the same drop sheds particles (measured: 7, period 53 % off)."""
     sets = ["resolution.nx=16", "time.t_end=8e-3", "output.snapshots=1"]
     if repulsion is not None:
         sets.append(f"physics.momentum.interface_repulsion={repulsion}")

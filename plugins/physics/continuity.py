@@ -28,6 +28,11 @@ from sphkit.api import Field, PairTerm, PhaseProperty, Physics, PluginConfig, ho
 from sphkit.operators import dot_diff, dot_r
 
 
+#: automatic background pressure with several fluid phases, in units of rho_heavy U_ref^2
+#: (the hand-chosen values of the drop cases were 2.7-2.8 of it; docs/interface.md)
+BACKGROUND_FACTOR = 3.0
+
+
 class ContinuityConfig(PluginConfig):
     form: Literal["auto", "mass", "volume"] = F(
         "auto", description="mass: the seed's sum m_b u_ab.gradW; volume: rho_a sum V_b u_ab.gradW "
@@ -88,7 +93,8 @@ class Continuity(Physics):
     provides = ("c", "p_r")
     phase_properties = {
         "sound_speed": PhaseProperty(None, "artificial sound speed c [m/s]; default: auto", ge=0.0),
-        "p_background": PhaseProperty(0.0, "background pressure p_r [Pa]"),
+        "p_background": PhaseProperty(None, "background pressure p_r [Pa]; default: 0 with one fluid phase, "
+                                            f"{BACKGROUND_FACTOR:g} rho_heavy U_ref^2 in every phase with several"),
     }
 
     @classmethod
@@ -139,6 +145,20 @@ class Continuity(Physics):
             out[name] = float(c)
         return out
 
+    def background_pressures(self, scene) -> dict[str, float]:
+        """p_r of every phase: given, or one shared value 3 rho_heavy U_ref^2 where the scene
+        has several fluid phases (one background pressure keeps an interface at rest in
+        equilibrium; its size keeps the pressure positive against dynamic and capillary
+        pressures, rho_heavy U_ref^2 >= sigma / (2 R_L) by the capillary speed in U_ref), else 0
+        (a free surface sits at p = 0)."""
+        fluid = scene.fluid_phases or list(scene.phases)
+        auto = 0.0
+        if len(fluid) > 1:
+            heavy = max(fluid, key=lambda p: scene.phases[p]["rho0"])
+            auto = BACKGROUND_FACTOR * scene.phases[heavy]["rho0"] * self.reference_speed(scene) ** 2
+        return {name: float(props["p_background"]) if props.get("p_background") is not None else auto
+                for name, props in scene.phases.items()}
+
     def resolved_form(self, scene) -> str:
         if self.config.form == "auto":
             return "volume" if len(scene.fluid_phases) > 1 else "mass"
@@ -147,8 +167,11 @@ class Continuity(Physics):
     def plan_notes(self, scene):
         u_ref = self.reference_speed(scene)
         cs = ", ".join(f"{k} {v:.4g} m/s" for k, v in self.sound_speeds(scene).items())
+        pb = ", ".join(f"{k} {v:.4g} Pa" for k, v in self.background_pressures(scene).items())
         return [f"sound speed: {cs} (reference speed {u_ref:.3g} m/s, "
-                f"factor {self.config.sound_speed_factor:g}, unless set per phase)"]
+                f"factor {self.config.sound_speed_factor:g}, unless set per phase)",
+                f"background pressure: {pb} (unless set per phase: {BACKGROUND_FACTOR:g} rho_heavy U_ref^2 "
+                "with several fluid phases, else 0)"]
 
     def dt_estimate(self, scene):
         c = max(self.sound_speeds(scene).values())
@@ -157,7 +180,8 @@ class Continuity(Physics):
     def setup(self, sim):
         cs = self.sound_speeds(sim.scene)
         sim.phases["c"] = [cs[p] for p in sim.phases.names]
-        sim.phases["p_r"] = np.nan_to_num(sim.phases["p_background"])
+        pb = self.background_pressures(sim.scene)
+        sim.phases["p_r"] = [pb[p] for p in sim.phases.names]
         P = sim.particles
         p0 = sim.scene.values("p")
         if p0 is not None:  # bodies gave an initial pressure: start at the matching density

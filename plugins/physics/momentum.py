@@ -43,9 +43,9 @@ from sphkit.api import Field, PairTerm, PhaseProperty, Physics, PluginConfig, ho
 from sphkit.operators import component, dot_diff, dot_r
 
 FORMS = {"seed": 0, "monaghan": 1, "tic": 2, "hu_adams": 3}
-#: default interface repulsion, as a fraction of the scene's Laplace pressure sigma / R_L
-#: (measured choice; docs/multiphase.md, "interface repulsion")
-AUTO_REPULSION = 0.14
+#: default interface repulsion eps in p_int = eps sigma / R_L (measured choice;
+#: docs/interface.md)
+AUTO_REPULSION = 0.05
 
 
 class MomentumConfig(PluginConfig):
@@ -56,7 +56,7 @@ class MomentumConfig(PluginConfig):
     eta: float = F(0.01, gt=0.0, le=0.1, description="regulariser eta / h^2")
     interface_repulsion: float | None = F(
         None, ge=0.0, le=10.0,
-        description="hu_adams form: extra pressure eps * sigma / R_L between particles of different phases "
+        description="hu_adams form: extra pressure eps sigma / R_L between particles of different phases "
                     "(R_L: half the smallest extent of a liquid with surface tension); none: "
                     f"{AUTO_REPULSION} where a liquid with surface tension meets another fluid phase, else 0")
     wall_pressure: Literal["own", "extrapolated"] = F(
@@ -211,13 +211,16 @@ class Momentum(Physics):
         self.p_interface = self.interface_pressure(sim.scene)[0] if self.form == FORMS["hu_adams"] else 0.0
 
     def interface_pressure(self, scene) -> tuple[float, str]:
-        """(p_int, why): eps sigma / R_L, R_L half the smallest extent of a liquid with sigma.
+        """(p_int, why): p_int = eps sigma / R_L, R_L half the smallest extent of a liquid with
+        a surface tension.
 
-        A stabilising term whose strength follows from the scene: the interface noise it damps
-        is driven by the capillary pressure sigma / R_L. By default it is on only where that
-        noise is under-damped at the kernel scale, Oh_h = mu / sqrt(rho sigma h) < 1 (water at
-        h = 65 um: 0.015; the viscous square drop: 3.9, where the repulsion raised the gas's
-        spurious speed from 0.13 to 5.4 sigma/mu, measured in docs/multiphase.md)."""
+        A stabilising term whose strength follows from the scene, with a cost: its bias on the
+        Laplace jump is about 1.3 eps at any resolution (water drop at rest, 12 per diameter:
+        eps = 0 / 0.035 / 0.14 gave errors of 5.2 / 8.0 / 18.7 %), and a strength that falls
+        with h (0.013 at 20 per diameter) no longer holds low-viscosity drops together. By
+        default it is on where the capillary noise at the kernel scale is under-damped,
+        Oh_h = mu / sqrt(rho sigma h) < 1 (water drop R = 0.5 mm at h = 65 um: 0.015; the
+        viscous square drop: 2.8, where it only adds noise). Measurements: docs/interface.md."""
         capillary = []
         for name in scene.fluid_phases:
             props = scene.phases[name]

@@ -6,7 +6,11 @@ the case gives `radius`; sigma and mu of the drop's phase):
                      (sqrt(5/3 <..>) in 3D), against R (an unrelaxed square reads 2.3 % high)
   shape_deviation    std of the outermost particles' distances from x_c, over R (a square: 0.1)
   pressure_jump      mean p inside |x - x_c| < R/2 minus mean p of the gas beyond R + 3h,
-                     against sigma/R (2D) or 2 sigma/R (3D)
+                     against sigma/R (2D) or 2 sigma/R (3D), averaged over the second half of
+                     the run (sampled every `jump_every` steps): started from a uniform pressure,
+                     a low-viscosity drop breathes slowly and the value at one instant swings
+                     by +-15 % (water drop at rest, 20 per diameter); `pressure_jump_end` is
+                     the value at the end
   spurious_speed     max |u| of the fluid at the end, in units of sigma/mu (reference 0)
   spurious_speed_drop  the same over the drop's own particles (the gas's speeds excluded)
   escaped_particles  drop particles farther than R + 3 dx from x_c (reference 0)
@@ -31,6 +35,7 @@ class DropCheckConfig(PluginConfig):
     radius_tolerance: float = F(0.02, gt=0.0)
     pressure_tolerance: float = F(0.05, gt=0.0)
     spurious_tolerance: float = F(1e-3, gt=0.0, description="goal for max |u| mu / sigma")
+    jump_every: int = F(20, ge=1, description="sample the Laplace jump every this many steps")
 
 
 def volume_radius(volumes: np.ndarray, dim: int) -> float:
@@ -62,6 +67,8 @@ class DropCheck(Physics):
         self.k = self.phase_index(sim, self.config.phase)
         self.x0 = self._centroid(sim)
         self.t, self.e, self.v = [], [], []
+        self.jumps: list[tuple[float, float]] = []
+        self.steps = 0
         self.after_step(sim)
 
     def _drop(self, sim):
@@ -79,6 +86,22 @@ class DropCheck(Physics):
         self.t.append(sim.t)
         self.e.append(e)
         self.v.append(v)
+        if self.steps % self.config.jump_every == 0:
+            self.jumps.append((sim.t, self._jump(sim)[0]))
+        self.steps += 1
+
+    def _jump(self, sim, R: float | None = None) -> tuple[float, float]:
+        """(mean p inside R/2 minus mean p of the gas beyond R + 3h, the reference jump)."""
+        P = sim.particles
+        drop = self._drop(sim)
+        if R is None:
+            R = self.config.radius or volume_radius(P["m"][drop] / P["rho"][drop], sim.dim)
+        d = np.linalg.norm(P["x"] - self._centroid(sim), axis=1)
+        inside = drop & (d < 0.5 * R)
+        gas = (P["mobile"] == 1) & (P["phase"] != self.k) & (d > R + 3 * sim.h)
+        jump = float(P["p"][inside].mean() - P["p"][gas].mean()) if inside.any() and gas.any() else float("nan")
+        sigma = sim.scene.phases[self.config.phase].get("sigma") or 0.0
+        return jump, (sigma / R if sim.dim == 2 else 2 * sigma / R)
 
     def diagnostics(self, sim):
         c = self.config
@@ -92,10 +115,9 @@ class DropCheck(Physics):
                                              sim.dim, sim.dx)
         R = c.radius if c.radius is not None else R_vol
         shape *= R_vol / R
-        inside = drop & (d < 0.5 * R)
-        gas = (P["mobile"] == 1) & (P["phase"] != self.k) & (d > R + 3 * sim.h)
-        jump = float(P["p"][inside].mean() - P["p"][gas].mean()) if inside.any() and gas.any() else float("nan")
-        jump_ref = sigma / R if sim.dim == 2 else 2 * sigma / R
+        jump_end, jump_ref = self._jump(sim, R)
+        tj, pj = np.array(self.jumps + [(sim.t, jump_end)]).T
+        jump = float(np.nanmean(pj[tj >= 0.5 * sim.t]))
         speed = float(np.linalg.norm(P["u"][P["mobile"] == 1], axis=1).max())
         speed_drop = float(np.linalg.norm(P["u"][drop], axis=1).max())
         scale = mu / sigma if sigma > 0 and mu > 0 else float("nan")
@@ -119,10 +141,13 @@ class DropCheck(Physics):
         if sigma > 0:
             out["pressure_jump"] = {"value": jump, "reference": jump_ref,
                                     "error": abs(jump - jump_ref) / jump_ref, "tolerance": c.pressure_tolerance}
+            out["pressure_jump_end"] = {"value": jump_end, "reference": jump_ref,
+                                        "error": abs(jump_end - jump_ref) / jump_ref, "tolerance": float("nan")}
         return out
 
     def series(self):
-        return {"t": np.array(self.t), "kinetic_energy": np.array(self.e), "max_speed": np.array(self.v)}
+        return {"t": np.array(self.t), "kinetic_energy": np.array(self.e), "max_speed": np.array(self.v),
+                "jump_t": np.array([t for t, _ in self.jumps]), "pressure_jump": np.array([j for _, j in self.jumps])}
 
 
 @hookimpl

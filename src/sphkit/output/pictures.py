@@ -45,15 +45,21 @@ def snapshot(path: Path, particles, phase_names: list[str], t: float, color_by: 
 
 
 def series_plot(path: Path, name: str, series: dict[str, np.ndarray]) -> None:
-    """Plot every series against the first one (the time axis)."""
+    """Plot every series against the first one (the time axis); a series sampled on its own
+    time axis (a key ending in `_t` before it) is plotted against that."""
     keys = list(series)
     t_key = keys[0]
     fig, ax = plt.subplots(figsize=(6.4, 4.0), dpi=110)
     ref_keys = [k for k in keys[1:] if k.startswith("reference_")]
+    axis = series[t_key]
     for k in keys[1:]:
         if k.startswith("reference_"):
             continue
-        ax.plot(series[t_key], series[k], label=k)
+        if k.endswith("_t"):
+            axis = series[k]
+            continue
+        if len(series[k]) == len(axis):
+            ax.plot(axis, series[k], label=k)
     if len(ref_keys) == 2:
         ax.plot(series[ref_keys[0]], series[ref_keys[1]], "ko", label="reference")
     ax.set_xlabel(t_key)
