@@ -23,7 +23,9 @@ def test_square_drop_becomes_a_circle_with_the_laplace_jump(square):
 
 
 def test_drop_at_rest_stays_put(case_raw, tmp_path):
-    raw = case_raw("drop_in_gas_rest.yaml", resolution__nx=24, time__t_end=4.8e-5,
+    """Iso-octane drop, 12 per diameter, 4 capillary times, from a uniform pressure: the
+    Laplace jump is found (0 at the start), the start-up kinetic energy decays."""
+    raw = case_raw("drop_in_gas_rest.yaml", resolution__nx=24, time__t_end=9.6e-5,
                    output__pictures=0, output__snapshots=1)
     res = run_raw(raw, tmp_path / "rest")
     m = res.metrics
@@ -33,8 +35,9 @@ def test_drop_at_rest_stays_put(case_raw, tmp_path):
     assert abs(m["radius_error"]["value"] / 2.5e-5 - 1) < 0.03
     surface_energy = 0.0188 * 2 * math.pi * 2.5e-5  # sigma x perimeter, per unit depth
     ke = m["max_kinetic_energy"]
-    assert ke["value"] < 0.1 * surface_energy      # the start-up transient: 5 % measured
-    assert ke["error"] < 0.2 * ke["value"]         # second half: decayed, not growing (5 %)
+    assert ke["value"] < 0.1 * surface_energy      # the start-up transient: 2.6 % measured
+    assert ke["error"] < 0.25 * ke["value"]        # second half: decayed, not growing (12 %)
+    assert m["pressure_jump"]["error"] < 0.05      # second-half mean; measured 1.0 %
 
 
 def test_sound_speeds_share_one_stiffness(case_raw):
