@@ -77,6 +77,9 @@ STUDIES: dict[str, Study] = {
        for name, case, title in (
            ("dam_break", "dam_break.yaml", "dam break, water only (Koshizuka & Oka front, T <= 3)"),
            ("dam_break_air", "dam_break_air.yaml", "dam break with air, density ratio 833 (front, T <= 3)"))},
+    "rayleigh_taylor": Study("rayleigh_taylor.yaml", "Rayleigh-Taylor, Atwood 0.5, Re 256 (He et al. 1999), t sqrt(g/W) <= 5",
+                             dx_levels((0.0125, 0.00833333, 0.00625), 0.25), ("bubble_error", "spike_error"),
+                             per="W"),
 }
 
 
@@ -157,7 +160,7 @@ def table(name: str) -> list[str]:
 def plot(names: list[str]) -> None:
     fig, ax = plt.subplots(figsize=(7, 4.5))
     main = {"osc": "period", "rest": "pressure_jump", "square": "pressure_jump", "sessile": "contact_angle_deg",
-            "dam_break": "front_mean_error"}
+            "dam_break": "front_mean_error", "rayleigh_taylor": "spike_error"}
     for name in names:
         s = STUDIES[name]
         key = next(v for k, v in main.items() if name.startswith(k))

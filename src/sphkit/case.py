@@ -92,6 +92,8 @@ class Body(Strict):
     radius: PositiveFloat | None = None
     layers: int = Field(3, ge=1, le=10, description="wall particle layers (container)")
     open_sides: list[Literal["left", "right", "bottom", "top", "front", "back"]] = []
+    where: str | None = Field(None, description="condition in x, y, z and the parameters that restricts the "
+                                                "shape, e.g. 'y > 0.5 + 0.025*cos(8*pi*x)'")
     velocity: list[Scalar] | None = None
     pressure: Scalar | None = None
     temperature: Scalar | None = None

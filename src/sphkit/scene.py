@@ -64,13 +64,18 @@ def body_points(body, dim: int, dx: float, anchor: np.ndarray) -> np.ndarray:
     return pts[~inside]
 
 
-def inside(body, pts: np.ndarray) -> np.ndarray:
-    """Which points lie in a body's region (containers enclose nothing)."""
+def inside(body, pts: np.ndarray, params: dict[str, float] | None = None, where: str = "body") -> np.ndarray:
+    """Which points lie in a body's region (containers enclose nothing), restricted by its
+    `where` expression if it has one."""
     if body.shape == "box":
-        return np.all((pts >= np.array(body.lo)) & (pts < np.array(body.hi)), axis=1)
-    if body.shape in ("circle", "sphere"):
-        return np.sum((pts - np.array(body.center)) ** 2, axis=1) < body.radius ** 2
-    return np.zeros(len(pts), dtype=bool)
+        sel = np.all((pts >= np.array(body.lo)) & (pts < np.array(body.hi)), axis=1)
+    elif body.shape in ("circle", "sphere"):
+        sel = np.sum((pts - np.array(body.center)) ** 2, axis=1) < body.radius ** 2
+    else:
+        return np.zeros(len(pts), dtype=bool)
+    if body.where is not None:
+        sel &= np.broadcast_to(evaluate(body.where, pts, params or {}, f"{where}.where"), sel.shape).astype(bool)
+    return sel
 
 
 @dataclass
@@ -99,11 +104,14 @@ def build_layout(case) -> Layout:
     count = 0
     for i, b in enumerate(case.bodies):
         pts = body_points(b, dim, dx, anchor)
+        if b.where is not None:
+            pts = pts[inside(b, pts, params, f"bodies.{i}")]
         if b.role == "fluid":  # fluid lives in the domain: a drop centred on a wall is a cap
             lo, hi = np.array(case.domain.lo), np.array(case.domain.hi)
             pts = pts[np.all((pts >= lo) & (pts < hi), axis=1)]
         if i > 0 and b.shape != "container":
-            xs, phases, mobiles, bodies, values, count = _carve(b, xs, phases, mobiles, bodies, values)
+            xs, phases, mobiles, bodies, values, count = _carve(b, xs, phases, mobiles, bodies, values,
+                                                                params, f"bodies.{i}")
         if pts.shape[0] == 0:
             raise CaseError(f"bodies.{i} ({b.name or b.shape}) holds no particle at dx={dx:g}; "
                             f"enlarge it or refine the resolution")
@@ -135,10 +143,10 @@ def build_layout(case) -> Layout:
     return Layout(x, np.concatenate(phases), np.concatenate(mobiles), np.concatenate(bodies), initial)
 
 
-def _carve(body, xs, phases, mobiles, bodies, values):
+def _carve(body, xs, phases, mobiles, bodies, values, params, where):
     """Drop earlier particles that lie inside `body`; keep the value chunks aligned."""
     x = np.concatenate(xs)
-    keep = ~inside(body, x)
+    keep = ~inside(body, x, params, where)
     if keep.all():
         return xs, phases, mobiles, bodies, values, x.shape[0]
     new_values = {}
