@@ -101,3 +101,23 @@ def test_dam_break_with_air_tracks_the_measured_front(tmp_path):
     assert res.summary["status"] == "completed"
     assert res.metrics["front_mean_error"]["error"] < 0.06
     assert res.summary["guards"]["max_density_deviation"] < 0.05
+
+
+def test_where_shapes_a_body_and_the_rt_probe_reads_its_interface(case_raw):
+    """The heavy body of the Rayleigh-Taylor case is the box above y = 2W + 0.1W cos(2 pi x/W);
+    the probe's column heights at t = 0 read the crest (0.525) and the trough (0.475) to a
+    quarter dx, and a flat interface (the plausible wrong input) reads 0.5 at both."""
+    from sphkit.simulation import Simulation
+    for amplitude, bubble, spike in ((0.1, 0.525, 0.475), (0.0, 0.5, 0.5)):
+        raw = case_raw("rayleigh_taylor.yaml", resolution__dx=0.0125)
+        raw["bodies"][1]["where"] = f"y > 2*W + {amplitude}*W*cos(2*pi*x/W)"
+        plan = case_from(raw)
+        sim = Simulation(plan)
+        sim.setup()
+        P = sim.particles
+        heavy = (P["phase"] == 1) & (P["mobile"] == 1)
+        expected = np.sum(P["x"][P["mobile"] == 1][:, 1] > 0.5 + amplitude * 0.25 * np.cos(8 * np.pi * P["x"][P["mobile"] == 1][:, 0]))
+        assert heavy.sum() == expected
+        probe = sim.physics["rayleigh_taylor"]
+        assert probe.column_height(sim, 0.0) == pytest.approx(bubble, abs=0.25 * 0.0125)
+        assert probe.column_height(sim, 0.125) == pytest.approx(spike, abs=0.25 * 0.0125)
