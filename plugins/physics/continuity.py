@@ -93,8 +93,9 @@ class Continuity(Physics):
     provides = ("c", "p_r")
     phase_properties = {
         "sound_speed": PhaseProperty(None, "artificial sound speed c [m/s]; default: auto", ge=0.0),
-        "p_background": PhaseProperty(None, "background pressure p_r [Pa]; default: 0 with one fluid phase, "
-                                            f"{BACKGROUND_FACTOR:g} rho_heavy U_ref^2 in every phase with several"),
+        "p_background": PhaseProperty(None, "background pressure p_r [Pa]; default: "
+                                            f"{BACKGROUND_FACTOR:g} rho_heavy U_ref^2 in every phase where a liquid "
+                                            "with surface tension meets another fluid phase, else 0"),
     }
 
     @classmethod
@@ -146,14 +147,16 @@ class Continuity(Physics):
         return out
 
     def background_pressures(self, scene) -> dict[str, float]:
-        """p_r of every phase: given, or one shared value 3 rho_heavy U_ref^2 where the scene
-        has several fluid phases (one background pressure keeps an interface at rest in
-        equilibrium; its size keeps the pressure positive against dynamic and capillary
-        pressures, rho_heavy U_ref^2 >= sigma / (2 R_L) by the capillary speed in U_ref), else 0
-        (a free surface sits at p = 0)."""
+        """p_r of every phase: given, or one shared value 3 rho_heavy U_ref^2 where a liquid
+        with a surface tension meets another fluid phase (one background pressure keeps an
+        interface at rest in equilibrium; rho_heavy U_ref^2 >= sigma / (2 R_L) by the capillary
+        speed in U_ref, so the gas stays above zero next to a drop), else 0. Not more than
+        needed: a background pressure stiffens a two-phase interface (Rayleigh-Taylor at Atwood
+        0.5 does not grow with 3 rho U_ref^2 = 17.7 kPa, grows with 0; docs/interface.md)."""
         fluid = scene.fluid_phases or list(scene.phases)
+        capillary = len(fluid) > 1 and any((scene.phases[p].get("sigma") or 0.0) > 0 for p in fluid)
         auto = 0.0
-        if len(fluid) > 1:
+        if capillary:
             heavy = max(fluid, key=lambda p: scene.phases[p]["rho0"])
             auto = BACKGROUND_FACTOR * scene.phases[heavy]["rho0"] * self.reference_speed(scene) ** 2
         return {name: float(props["p_background"]) if props.get("p_background") is not None else auto
@@ -171,7 +174,7 @@ class Continuity(Physics):
         return [f"sound speed: {cs} (reference speed {u_ref:.3g} m/s, "
                 f"factor {self.config.sound_speed_factor:g}, unless set per phase)",
                 f"background pressure: {pb} (unless set per phase: {BACKGROUND_FACTOR:g} rho_heavy U_ref^2 "
-                "with several fluid phases, else 0)"]
+                "where a liquid with surface tension meets another fluid phase, else 0)"]
 
     def dt_estimate(self, scene):
         c = max(self.sound_speeds(scene).values())
