@@ -214,10 +214,12 @@ class Momentum(Physics):
         """(p_int, why): p_int = eps sigma / R_L, R_L half the smallest extent of a liquid with
         a surface tension.
 
-        A stabilising term whose strength follows from the scene, with a cost: its bias on the
-        Laplace jump is about 1.3 eps at any resolution (water drop at rest, 12 per diameter:
-        eps = 0 / 0.035 / 0.14 gave errors of 5.2 / 8.0 / 18.7 %), and a strength that falls
-        with h (0.013 at 20 per diameter) no longer holds low-viscosity drops together. By
+        A stabilising term whose strength follows from the scene. It biases the Laplace jump
+        where the background pressure is low (water drop at rest, p_r = 0.34 sigma/R, 12 per
+        diameter: eps = 0 / 0.035 / 0.14 gave errors of 5.2 / 8.0 / 18.7 %); with the automatic
+        p_r the jump converges at eps = 0.05 (2.4 / 2.3 / 0.16 % at 10 / 15 / 20 per diameter).
+        A strength falling with h (0.013 at 20 per diameter) no longer holds low-viscosity
+        drops together. By
         default it is on where the capillary noise at the kernel scale is under-damped,
         Oh_h = mu / sqrt(rho sigma h) < 1 (water drop R = 0.5 mm at h = 65 um: 0.015; the
         viscous square drop: 2.8, where it only adds noise). Measurements: docs/interface.md."""
