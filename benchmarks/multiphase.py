@@ -118,9 +118,12 @@ def main() -> None:
     fig.savefig(DOCS / "multiphase_drop_at_rest_ke.png")
     plt.close(fig)
     lines += ["", "Both drops start from a uniform pressure: the Laplace jump is found, not imposed. The "
-              "Hu-Adams runs use the default interface repulsion, 0.14 sigma/R_L (on because the "
-              "kernel-scale Ohnesorge number is below 1; measurements behind it in "
-              "[interface.md](interface.md)). The seed's plain form (mass continuity, "
+              "Hu-Adams runs use the default interface repulsion, 0.05 sigma/R_L (on because the "
+              "kernel-scale Ohnesorge number is below 1), and the automatic background pressure "
+              "3 rho_l U_ref^2; measurements behind them in [interface.md](interface.md). The "
+              "water drop drifts (its centroid moves by the fraction of R in the table); not understood "
+              "yet: the heavy-weighted surface force, which acts on the liquid side only, does not "
+              "conserve momentum exactly. The seed's plain form (mass continuity, "
               "(p_a + p_b)/(rho_a rho_b)) fails within a few steps at both ratios.",
               "", "![kinetic energy of the drop at rest](multiphase_drop_at_rest_ke.png)", ""]
     for name in ("rest_io", "rest_wa", "rest_io_seed", "rest_wa_seed"):

@@ -19,6 +19,11 @@ bodies:
      velocity: [0.0, -2.0], pressure: 1752.0}  # p_background + sigma/R
   - {name: floor, shape: box, role: wall, lo: [-2.0e-4, -1.25e-5], hi: [2.0e-4, 0.0]}
   - {name: lid, shape: box, role: wall, lo: [-2.0e-4, 7.0e-5], hi: [2.0e-4, 8.25e-5]}
+physics:
+  # the default repulsion (0.05 sigma/R_L = 38 Pa) does not hold this drop together in the
+  # impact: liquid particles scatter through the gas up to the lid (measured: the apex probe
+  # read 0.93 D from stray particles at 3 D/U). 0.14 (105 Pa) is the value measured before.
+  momentum: {interface_repulsion: 0.14}
 analysis:
   impact_spreading: {phase: liquid}  # D and U from the drop body
 time: {t_end: 7.5e-5}
