@@ -122,3 +122,39 @@ def test_a_too_soft_fluid_warns_and_the_summary_says_so(tmp_path):
     assert soft["max_density_deviation"] > 0.03
     assert "density deviates" in soft["warnings"][0]
     assert soft["fluid_outside_domain_max"] == 0
+
+
+def test_a_failed_run_is_marked_and_never_blocks_its_rerun(tmp_path, monkeypatch, capsys):
+    """An error during the run leaves summary.json with status 'failed' and exit 1 without a
+    traceback; the same command then replaces it. A completed run is still never replaced
+    without --overwrite."""
+    import json
+
+    import yaml
+
+    from sphkit import cli
+    from sphkit.simulation import Simulation
+
+    case = tmp_path / "water.yaml"
+    raw = still_water(8)
+    raw["time"] = {"t_end": 2e-3}
+    raw["output"] = {"snapshots": 1, "pictures": 0}
+    case.write_text(yaml.safe_dump(raw))
+    out = tmp_path / "run"
+    argv = ["run", str(case), "--out", str(out), "--quiet"]
+
+    def broken(self, t_stop):
+        raise RuntimeError("disk full (simulated)")
+
+    with monkeypatch.context() as m:
+        m.setattr(Simulation, "advance", broken)
+        assert cli.main(argv) == cli.EXIT_FAIL
+    err = capsys.readouterr().err
+    assert "the run failed: RuntimeError: disk full (simulated)" in err and "Traceback" not in err
+    assert json.loads((out / "summary.json").read_text())["status"] == "failed"
+
+    assert cli.main(argv) == cli.EXIT_OK                      # replaces the failed run
+    assert "replacing the failed run" in capsys.readouterr().err
+    assert json.loads((out / "summary.json").read_text())["status"] == "completed"
+    assert cli.main(argv) == cli.EXIT_BAD_INPUT               # a completed run is kept
+    assert "pass --overwrite" in capsys.readouterr().err

@@ -38,6 +38,10 @@ def cmd_run(args) -> int:
     except OutputExists as exc:
         print(f"sphkit: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except Exception as exc:  # a failure during the run: its directory is marked failed
+        print(f"sphkit: the run failed: {type(exc).__name__}: {exc}; {out}/summary.json marks it "
+              "failed, and running the same command again replaces it", file=sys.stderr)
+        return EXIT_FAIL
     s = res.summary
     print(f"{s['status']}: {s['steps']} steps, {s['particles']} particles, wall {s['wall_s']:.1f} s "
           f"(compile {s['compile_s']:.1f} s) -> {out}/summary.json")

@@ -39,14 +39,38 @@ class RunResult:
         return self.summary["metrics"]
 
 
+#: statuses of a run that a rerun into its directory may replace without --overwrite
+REPLACEABLE = ("failed", "unstable")
+
+
+def previous_status(out: Path) -> str | None:
+    """The status in `out`/summary.json of an earlier sphkit run, or None."""
+    try:
+        return json.loads((out / "summary.json").read_text()).get("status")
+    except (OSError, ValueError, AttributeError):
+        return None
+
+
 def prepare_out_dir(out: Path, overwrite: bool) -> None:
-    """Create `out`; refuse to replace an existing non-empty directory unless told to."""
+    """Create `out`; refuse to replace an existing non-empty directory unless told to, or
+    unless it holds a sphkit run that failed or went unstable (a failed run never blocks its
+    own rerun)."""
     if out.exists() and any(out.iterdir()):
-        if not overwrite:
+        status = previous_status(out)
+        if not overwrite and status not in REPLACEABLE:
             raise OutputExists(f"output directory {str(out)!r} already holds files; "
                                f"choose another --out or pass --overwrite to replace it")
+        if status in REPLACEABLE and not overwrite:
+            print(f"sphkit: replacing the {status} run in {out}/", file=sys.stderr)
         shutil.rmtree(out)
     out.mkdir(parents=True, exist_ok=True)
+
+
+def mark_failed(out: Path, case_name: str, exc: BaseException) -> None:
+    """Write a summary.json with status 'failed' so that the directory says what happened
+    and a rerun may replace it."""
+    summary = {"case": case_name, "status": "failed", "message": f"{type(exc).__name__}: {exc}"}
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
 
 
 class Schedule:
@@ -118,10 +142,19 @@ class Progress:
 
 
 def run_plan(plan: Plan, out: Path, overwrite: bool = False, quiet: bool = False) -> RunResult:
-    """Run a planned case to its end time, writing everything into `out`."""
-    case = plan.case
+    """Run a planned case to its end time, writing everything into `out`; an error on the
+    way leaves summary.json with status 'failed' (and re-raises)."""
     out = Path(out)
     prepare_out_dir(out, overwrite)
+    try:
+        return _run(plan, out, quiet)
+    except Exception as exc:
+        mark_failed(out, plan.case.name, exc)
+        raise
+
+
+def _run(plan: Plan, out: Path, quiet: bool) -> RunResult:
+    case = plan.case
     wall0 = time.perf_counter()
     sim = Simulation(plan)
     sim.setup()
