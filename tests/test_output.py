@@ -104,9 +104,12 @@ def test_guards_measure_density_deviation_and_particles_out_of_the_domain():
     rho = np.array([1000.0, 1010.0, 1.2, 1.26, 2000.0])
     phase = np.array([0, 0, 1, 1, 0], dtype=np.int32)
     mobile = np.array([1, 1, 1, 1, 0], dtype=np.int8)  # the last, a wall, counts for nothing
-    dev, out = measure(rho, phase, mobile, np.array([1000.0, 1.2]), x, np.zeros(2), np.ones(2),
-                       np.array([0, 1], np.int8))  # x periodic: only y bounds the domain
+    u = np.array([[0.0, 1.0], [0.0, 0.0], [30.0, 40.0], [0.0, 0.0], [99.0, 0.0]])
+    c = np.array([10.0, 100.0])
+    dev, out, mach = measure(rho, phase, mobile, np.array([1000.0, 1.2]), x, np.zeros(2), np.ones(2),
+                             np.array([0, 1], np.int8), u, c)  # x periodic: only y bounds the domain
     assert dev == pytest.approx(0.05) and out == 1
+    assert mach == pytest.approx(0.5)  # the gas particle's 50 m/s against its own c; the wall's 99 ignored
 
 
 def test_a_too_soft_fluid_warns_and_the_summary_says_so(tmp_path):
@@ -158,3 +161,21 @@ def test_a_failed_run_is_marked_and_never_blocks_its_rerun(tmp_path, monkeypatch
     assert json.loads((out / "summary.json").read_text())["status"] == "completed"
     assert cli.main(argv) == cli.EXIT_BAD_INPUT               # a completed run is kept
     assert "pass --overwrite" in capsys.readouterr().err
+
+
+def test_sound_speed_from_the_fall_and_a_mach_warning(tmp_path):
+    """A box of water 4 cm tall held 6 cm above the floor of its tank: the automatic sound
+    speed comes from the 10 cm it can fall (10 sqrt(2 g 0.1) = 14.0 m/s), not its own 4 cm
+    (8.9 m/s); and a sound speed set too low for that fall warns of the Mach number."""
+    from conftest import case_from, run_raw
+    raw = still_water()
+    raw["bodies"][0].update({"lo": [0.03, 0.06], "hi": [0.07, 0.1]})
+    raw["bodies"][0].pop("pressure")
+    plan = case_from(raw)
+    c = plan.physics_named("continuity").sound_speeds(plan.scene)["water"]
+    assert c == pytest.approx(10 * (2 * 9.81 * 0.1) ** 0.5, rel=0.01)
+    raw["phases"]["water"]["sound_speed"] = 3.0
+    raw["time"] = {"t_end": 0.12, "max_steps": 3000}
+    guards = run_raw(raw, tmp_path / "fall").summary["guards"]
+    assert guards["max_mach"] > 0.3  # about sqrt(2 g 0.06) / 3 = 0.36 at the floor
+    assert any("Mach number" in w for w in guards["warnings"])

@@ -109,14 +109,12 @@ class Continuity(Physics):
                 Field("p", doc="pressure [Pa]")]
 
     def reference_speed(self, scene) -> float:
-        """Largest speed the flow can reach: the initial speed, free fall over the fluid
-        height, or the capillary speed sqrt(sigma / (rho_l L)) of the smallest liquid body."""
+        """Largest speed the flow can reach: the initial speed, free fall over the height the
+        fluid can fall (from its top to the floor, `Scene.fall_height`: a box of water dropped
+        into a container falls the gap too), or the capillary speed sqrt(sigma / (rho_l L)) of
+        the smallest liquid body."""
         g = float(np.linalg.norm(scene.gravity))
-        height = 0.0
-        if g > 0:
-            axis = int(np.argmax(np.abs(scene.gravity)))
-            height = float(scene.fluid_extent[axis])
-        u = max(scene.max_speed, np.sqrt(2.0 * g * height))
+        u = max(scene.max_speed, np.sqrt(2.0 * g * scene.fall_height))
         for name in scene.fluid_phases:
             props = scene.phases[name]
             sigma = props.get("sigma") or 0.0

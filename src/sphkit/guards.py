@@ -4,8 +4,10 @@ After every step the core measures, over the fluid, the largest density deviatio
 |rho/rho_0 - 1| (a weakly compressible run should stay near 1 %; above `DENSITY_WARN` the
 sound speed is too low for the flow: the water-box test case reached 10 %), and counts fluid
 particles outside the domain on its non-periodic axes (splashed out of a container, or through
-a wall). Both go into the progress line and summary.json (`guards`), with a warning printed
-once when a level is crossed.
+a wall), and the largest Mach number |u|/c of a fluid particle against its phase's sound speed
+(above sqrt(DENSITY_WARN) = 0.17 the density varies by about Ma^2 > 3 %). All go into
+summary.json (`guards`), the first two into the progress line, with a warning printed once
+when a level is crossed.
 """
 from __future__ import annotations
 
@@ -17,13 +19,17 @@ from numba import njit
 
 #: |rho/rho_0 - 1| above which a run warns (the weakly compressible target is 1 %)
 DENSITY_WARN = 0.03
+#: Mach number above which a run warns: the density varies by about Ma^2
+MACH_WARN = DENSITY_WARN ** 0.5
 
 
 @njit(cache=True)
-def measure(rho, phase, mobile, rho0, x, lo, hi, bounded):
-    """(largest |rho/rho0 - 1| over the fluid, fluid particles outside [lo, hi] on bounded axes)."""
+def measure(rho, phase, mobile, rho0, x, lo, hi, bounded, u, c):
+    """(largest |rho/rho0 - 1| over the fluid, fluid particles outside [lo, hi] on bounded axes,
+    largest |u|/c of a fluid particle)."""
     dev = 0.0
     out = 0
+    mach2 = 0.0
     n, dim = x.shape
     for i in range(n):
         if not mobile[i]:
@@ -31,11 +37,17 @@ def measure(rho, phase, mobile, rho0, x, lo, hi, bounded):
         d = abs(rho[i] / rho0[phase[i]] - 1.0)
         if d > dev:
             dev = d
+        s2 = 0.0
+        for a in range(dim):
+            s2 += u[i, a] * u[i, a]
+        ci = c[phase[i]]
+        if ci > 0.0 and s2 / (ci * ci) > mach2:
+            mach2 = s2 / (ci * ci)
         for a in range(dim):
             if bounded[a] and (x[i, a] < lo[a] or x[i, a] > hi[a]):
                 out += 1
                 break
-    return dev, out
+    return dev, out, np.sqrt(mach2)
 
 
 @dataclass
@@ -48,6 +60,7 @@ class Guards:
     density_deviation: float = 0.0
     outside: int = 0
     max_outside: int = 0
+    max_mach: float = 0.0
     warnings: list[str] = field(default_factory=list)
 
     @classmethod
@@ -59,8 +72,15 @@ class Guards:
 
     def check(self, sim) -> None:
         P = sim.particles
-        dev, out = measure(P["rho"], P["phase"], P["mobile"], sim.phases["rho0"], P["x"],
-                           self.lo, self.hi, self.bounded)
+        c = sim.phases["c"] if "c" in sim.phases else np.zeros(len(sim.phases.names))
+        dev, out, mach = measure(P["rho"], P["phase"], P["mobile"], sim.phases["rho0"], P["x"],
+                                 self.lo, self.hi, self.bounded, P["u"], np.nan_to_num(np.asarray(c, float)))
+        if mach > self.max_mach:
+            if mach > MACH_WARN >= self.max_mach:
+                self._warn(f"Mach number |u|/c reached {mach:.2f} at step {sim.step} (t = {sim.t:.4g} s; "
+                           f"the density varies by about Ma^2, warning above {MACH_WARN:.2f}): raise the "
+                           "sound speed (physics.continuity.sound_speed_factor or phases.<name>.sound_speed)")
+            self.max_mach = mach
         self.density_deviation, self.outside = dev, out
         if dev > self.max_density_deviation:
             if dev > DENSITY_WARN >= self.max_density_deviation:
@@ -84,4 +104,6 @@ class Guards:
                 "density_warn_level": DENSITY_WARN,
                 "fluid_outside_domain_max": self.max_outside,
                 "fluid_outside_domain_end": self.outside,
+                "max_mach": self.max_mach,
+                "mach_warn_level": MACH_WARN,
                 "warnings": list(self.warnings)}

@@ -161,6 +161,19 @@ def _carve(body, xs, phases, mobiles, bodies, values, params, where):
     return cat(xs), cat(phases), cat(mobiles), cat(bodies), new_values, int(keep.sum())
 
 
+def fall_height(layout: Layout, fluid: np.ndarray, gravity: np.ndarray, domain, dx: float) -> float:
+    """How far fluid can fall: along gravity, from the top of the highest fluid particle to
+    the domain's bottom (a box of water dropped into a container falls the gap too; a column
+    standing on the bottom gives its own height, as before)."""
+    if not fluid.any() or not np.any(gravity):
+        return 0.0
+    axis = int(np.argmax(np.abs(gravity)))
+    up = -np.sign(gravity[axis])  # +1: gravity points to smaller coordinates
+    coord = layout.x[fluid, axis] * up
+    bottom = min(min(domain.lo[axis] * up, domain.hi[axis] * up), float(np.min(coord)) - 0.5 * dx)
+    return float(np.max(coord) + 0.5 * dx - bottom)
+
+
 def make_scene(case, layout: Layout) -> Scene:
     """Summarise what the case puts in the domain, for the plugins' needed() decisions."""
     fluid = layout.mobile == 1
@@ -173,12 +186,13 @@ def make_scene(case, layout: Layout) -> Scene:
     sections = {f"physics.{k}" for k, v in case.physics if v is not None}
     sections |= {f"analysis.{k}" for k, v in case.analysis if v is not None}
     periodic = tuple(case.domain.periodic or [False] * case.dimension)
+    gravity = np.array(case.gravity or [0.0] * case.dimension, float)
     return Scene(
         dim=case.dimension, dx=case.dx, h=case.h, kernel=case.resolution.kernel,
         phases={k: v.model_dump() for k, v in case.phases.items()},
         fluid_phases=sorted({names[i] for i in np.unique(layout.phase[fluid])}),
         n_fluid=int(fluid.sum()), n_wall=int((~fluid).sum()), periodic=periodic,
-        gravity=np.array(case.gravity or [0.0] * case.dimension, float),
+        gravity=gravity, fall_height=fall_height(layout, fluid, gravity, case.domain, case.dx),
         max_speed=speed, fluid_extent=extent, initial=layout.initial, sections=sections,
         t_end=case.time.t_end,
         phase_extent={names[k]: np.ptp(layout.x[fluid & (layout.phase == k)], axis=0) + case.dx
