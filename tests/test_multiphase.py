@@ -163,6 +163,17 @@ def test_impact_spreading_probe_on_a_lattice_film():
     probe.setup(sim)
     assert probe.beta[-1] == pytest.approx(3.0, rel=1e-9)
     assert probe.height[-1] == pytest.approx(0.25, rel=1e-9)
+    assert probe.detached[-1] == 0
+    # stray liquid: one particle far out on the wall, one above the apex, a pair in the gas;
+    # a probe decided by single particles would read beta 3.75 and height 0.9
+    stray = np.array([[2.2 * D, 0.5 * dx], [0.0, 0.9 * D], [-D, 0.6 * D], [-D + dx, 0.6 * D]])
+    P["x"] = np.vstack([P["x"], stray])
+    for k in ("phase", "mobile", "m"):
+        P[k] = np.concatenate([P[k], P[k][:4]])
+    probe._sample(sim)
+    assert probe.beta[-1] == pytest.approx(3.0, rel=1e-9)
+    assert probe.height[-1] == pytest.approx(0.25, rel=1e-9)
+    assert probe.detached[-1] == 4
 
 
 def test_probe_with_an_unknown_phase_names_the_field(case_raw):

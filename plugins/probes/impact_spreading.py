@@ -1,5 +1,10 @@
 """Spreading of a drop that hits a wall: the wetted width and the drop's height against time.
 
+Both are read from the drop's *body*: its particles with at least `min_neighbours` particles
+of the drop within 1.5 dx, so that a stray particle or a fragment of a few (a splash, or
+liquid scattered through the gas) cannot decide a metric; those left out are counted
+(`detached_particles`, at the end and its largest value over the run).
+
     beta(t) = (x_max - x_min + dx) / D   over the drop's particles within 1.5 dx of the wall
     height(t) = (y_max - y_wall + dx/2) / D   over the drop's particles within 2 dx of its
                                               centre line x_c (the apex height; a splashed
@@ -18,6 +23,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 from pydantic import Field as F
 
 from sphkit.api import Physics, PluginConfig, hookimpl
@@ -29,6 +35,46 @@ class ImpactSpreadingConfig(PluginConfig):
     speed: float | None = F(None, gt=0.0, description="impact speed U [m/s]; default: from the drop's body")
     wall_y: float = F(0.0, description="height of the wall surface [m]")
     every: int = F(20, ge=1, description="sample every this many steps")
+    min_neighbours: int = F(3, ge=0, description="drop particles within 1.5 dx that make a particle part of the body")
+
+
+@njit(cache=True)
+def neighbour_counts(x: np.ndarray, radius: float) -> np.ndarray:
+    """For each point, how many other points lie within `radius` (a cell list, O(n))."""
+    n, dim = x.shape
+    counts = np.zeros(n, np.int64)
+    if n == 0:
+        return counts
+    lo = np.empty(dim)
+    for d in range(dim):
+        lo[d] = x[:, d].min()
+    cell = np.empty((n, 3), np.int64)
+    for i in range(n):
+        for d in range(3):
+            cell[i, d] = int((x[i, d] - lo[d]) / radius) if d < dim else 0
+    keys = cell[:, 0] * 1000003 * 1009 + cell[:, 1] * 1009 + cell[:, 2]
+    order = np.argsort(keys)
+    sk = keys[order]
+    r2 = radius * radius
+    b1 = 1 if dim > 1 else 0
+    c1 = 1 if dim > 2 else 0
+    for i in range(n):
+        for a in range(-1, 2):
+            for b in range(-b1, b1 + 1):
+                for c in range(-c1, c1 + 1):
+                    key = (cell[i, 0] + a) * 1000003 * 1009 + (cell[i, 1] + b) * 1009 + cell[i, 2] + c
+                    j0 = np.searchsorted(sk, key)
+                    j = j0
+                    while j < n and sk[j] == key:
+                        k = order[j]
+                        if k != i:
+                            s2 = 0.0
+                            for d in range(dim):
+                                s2 += (x[i, d] - x[k, d]) ** 2
+                            if s2 <= r2:
+                                counts[i] += 1
+                        j += 1
+    return counts
 
 
 class ImpactSpreading(Physics):
@@ -42,7 +88,7 @@ class ImpactSpreading(Physics):
     def setup(self, sim):
         self.k = self.phase_index(sim, self.config.phase)
         self.D, self.U = self.drop_scale(sim.case)
-        self.t, self.beta, self.height = [], [], []
+        self.t, self.beta, self.height, self.detached = [], [], [], []
         self.calls = 0
         self._sample(sim)
 
@@ -67,13 +113,17 @@ class ImpactSpreading(Physics):
     def _sample(self, sim):
         P, c = sim.particles, self.config
         drop = (P["phase"] == self.k) & (P["mobile"] == 1)
-        x = P["x"][drop]
+        x_all = P["x"][drop]
+        body = neighbour_counts(np.ascontiguousarray(x_all, dtype=np.float64), 1.5 * sim.dx) >= c.min_neighbours
+        self.detached.append(int((~body).sum()))
+        x = x_all[body]
+        m = P["m"][drop][body]
         y = x[:, 1] - c.wall_y
         foot = x[y < 1.5 * sim.dx, 0]
         beta = (float(np.ptp(foot)) + sim.dx) / self.D if foot.size else 0.0
         self.t.append(sim.t)
         self.beta.append(beta)
-        xc = float(np.average(x[:, 0], weights=P["m"][drop]))
+        xc = float(np.average(x[:, 0], weights=m)) if len(m) else 0.0
         centre = np.abs(x[:, 0] - xc) < 2.0 * sim.dx
         apex = float(y[centre].max()) if centre.any() else -0.5 * sim.dx
         self.height.append((apex + 0.5 * sim.dx) / self.D)
@@ -101,7 +151,11 @@ class ImpactSpreading(Physics):
                 "weber": {"value": we, "reference": nan, "error": nan, "tolerance": nan},
                 "reynolds": {"value": re, "reference": nan, "error": nan, "tolerance": nan},
                 "impact_speed": {"value": U, "reference": nan, "error": nan, "tolerance": nan},
-                "drop_diameter": {"value": D, "reference": nan, "error": nan, "tolerance": nan}}
+                "drop_diameter": {"value": D, "reference": nan, "error": nan, "tolerance": nan},
+                "detached_particles": {"value": self.detached[-1], "reference": 0, "error": nan,
+                                       "tolerance": nan},
+                "detached_particles_max": {"value": max(self.detached), "reference": 0, "error": nan,
+                                           "tolerance": nan}}
 
     def series(self):
         return {"t": np.array(self.t), "spreading_factor": np.array(self.beta), "height": np.array(self.height)}
