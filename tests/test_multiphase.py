@@ -88,21 +88,23 @@ def test_contact_angle_measure_on_a_lattice_cap(theta):
 
 @pytest.mark.parametrize("theta", [60.0, 90.0, 120.0])
 def test_sessile_drop_settles_to_the_imposed_contact_angle(theta, tmp_path):
-    """A half-disc (90 deg) on a free-slip wall, 10 particles per radius, 3 ms (2 capillary
-    times): the measured angle is within 6 deg of the imposed one. Measured: 64.6 / 93.9 /
+    """A half-disc (90 deg; for 90 deg a 126 deg cap) on a free-slip wall, 10 particles per
+    radius, 3 ms (2 capillary times): the measured angle is within 6 deg of the imposed one. Measured: 64.6 / 93.9 /
     125.2 at 3 ms and 65.2 / 92.2 / 123.2 at 6 ms. The 6 deg is this resolution's accuracy, not
     a margin: before walls stopped being a phase (gas at the liquid-labelled floor took
     ~2 mu_g) it read 64.8 / 93.9 / 124.3, and that code with the walls labelled gas instead
     gave 118.8 for 120 at 6 ms (121.1 labelled liquid): the gas wedge at the contact line moves
     the angle by 2-4 deg. Reducing the bias is the work of the two-phase convergence issue."""
+    start, sets = 90.0, []
+    if theta == 90.0:  # a test must not start at its answer: a 126 deg cap (R 0.4 mm, centre 0.25 mm up)
+        start, sets = 125.6, ["bodies.1.center=[0.0, 2.5e-4]", "bodies.1.radius=4.0e-4"]  # measured start
     res = run_case_file("sessile_drop.yaml", tmp_path, f"physics.surface_tension.contact_angle={theta}",
-                        "time.t_end=3.0e-3", "output.snapshots=1")
+                        "time.t_end=3.0e-3", "output.snapshots=1", *sets)
     assert res.summary["status"] == "completed"
     angle = res.metrics["contact_angle_deg"]
-    assert angle["error"] < 6.0, angle
-    # the drop moved toward the imposed angle from its 90 deg start, not away from it
-    if theta != 90.0:
-        assert abs(angle["value"] - theta) < abs(90.0 - theta) / 2
+    assert angle["error"] < 6.0, angle   # 90 deg from the 126 deg cap: measured 91.9
+    # the drop moved toward the imposed angle from its start, not away from it
+    assert abs(angle["value"] - theta) < abs(start - theta) / 2
 
 
 
