@@ -91,3 +91,20 @@ def test_harmonic_mean_is_right_at_a_material_interface(case_raw, tmp_path):
         errors[mean] = run_raw(raw, tmp_path / mean).metrics["T_l2_error"]["error"]
     assert errors["harmonic"] < 0.002        # measured 0.0006
     assert errors["arithmetic"] > 0.005      # measured 0.008: the seed's sum is wrong here
+
+
+def test_vapour_from_a_liquid_that_holds_its_mass_fraction(case_raw, tmp_path):
+    """The liquid (no D_vapour) keeps Y = 0.3 exactly; the gas follows 0.3 erfc(x/(2 sqrt(D t)))
+    with a first-order error (the held values sit half a spacing from the interface): measured
+    4.8 / 2.4 % at nx = 50 / 100. A liquid that diffused, or a wrong coupling, would fail the
+    first or the convergence check."""
+    errors = []
+    for n in (50, 100):
+        res = run_raw(case_raw("species_liquid_1d.yaml", resolution__nx=n, output__pictures=0),
+                      tmp_path / str(n))
+        P = res.sim.particles
+        liquid = P["phase"] == 1
+        assert np.all(P["Y"][liquid] == 0.3)
+        errors.append(res.metrics["Y_l2_error"]["error"])
+    assert errors[1] < 0.03
+    assert errors[0] / errors[1] > 1.7   # first order: 2.0 measured
