@@ -150,6 +150,8 @@ def test_impact_spreading_probe_on_a_lattice_film():
 
     import numpy as np
 
+    from sphkit.kernels import CUBIC_SPLINE
+    from sphkit.neighbors import Grid, NeighborList
     from sphkit_plugins.probes.impact_spreading import ImpactSpreading, ImpactSpreadingConfig
 
     D, dx = 5e-5, 2.5e-6
@@ -159,8 +161,11 @@ def test_impact_spreading_probe_on_a_lattice_film():
     n = X.size
     P = {"x": np.stack([X.ravel(), Y.ravel()], 1), "phase": np.zeros(n, int),
          "mobile": np.ones(n, np.int8), "m": np.ones(n)}
+    h = 1.3 * dx
+    nbrs = NeighborList(2, CUBIC_SPLINE, h, Grid.for_domain([-2 * D, -dx], [3 * D, D], [False, False], 2 * h))
+    nbrs.update(P["x"])
     sim = SimpleNamespace(particles=P, dx=dx, t=0.0, phases=SimpleNamespace(names=["liquid"]),
-                          case=SimpleNamespace(bodies=[]))
+                          case=SimpleNamespace(bodies=[]), nbrs=nbrs)
     probe = ImpactSpreading(ImpactSpreadingConfig(phase="liquid", diameter=D, speed=2.0))
     probe.setup(sim)
     assert probe.beta[-1] == pytest.approx(3.0, rel=1e-9)
@@ -172,6 +177,8 @@ def test_impact_spreading_probe_on_a_lattice_film():
     P["x"] = np.vstack([P["x"], stray])
     for k in ("phase", "mobile", "m"):
         P[k] = np.concatenate([P[k], P[k][:4]])
+    nbrs.invalidate()
+    nbrs.update(P["x"])
     probe._sample(sim)
     assert probe.beta[-1] == pytest.approx(3.0, rel=1e-9)
     assert probe.height[-1] == pytest.approx(0.25, rel=1e-9)

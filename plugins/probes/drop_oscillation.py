@@ -23,6 +23,7 @@ import numpy as np
 from pydantic import Field as F
 
 from sphkit.api import Physics, PluginConfig, hookimpl
+from sphkit_plugins.probes.drop_check import volume_radius
 
 
 class DropOscillationConfig(PluginConfig):
@@ -93,8 +94,7 @@ class DropOscillation(Physics):
         """(R from the drop's own volume, omega, gamma) of the theory above."""
         P = sim.particles
         sel = self._drop(sim)
-        vol = float(np.sum(P["m"][sel] / P["rho"][sel]))
-        R = math.sqrt(vol / math.pi) if sim.dim == 2 else (3.0 * vol / (4.0 * math.pi)) ** (1.0 / 3.0)
+        R = volume_radius(P["m"][sel] / P["rho"][sel], sim.dim)
         liquid = sim.scene.phases[self.config.phase]
         gas_name = self.config.gas or next(p for p in sim.scene.fluid_phases if p != self.config.phase)
         rho_l, rho_g = liquid["rho0"], sim.scene.phases[gas_name]["rho0"]

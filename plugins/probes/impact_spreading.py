@@ -39,41 +39,16 @@ class ImpactSpreadingConfig(PluginConfig):
 
 
 @njit(cache=True)
-def neighbour_counts(x: np.ndarray, radius: float) -> np.ndarray:
-    """For each point, how many other points lie within `radius` (a cell list, O(n))."""
-    n, dim = x.shape
+def neighbour_counts(offsets, idx, r, sel, radius):
+    """For each selected particle, how many selected neighbours lie within `radius`, from the
+    simulation's pair list (radius must not exceed its search radius)."""
+    n = offsets.size - 1
     counts = np.zeros(n, np.int64)
-    if n == 0:
-        return counts
-    lo = np.empty(dim)
-    for d in range(dim):
-        lo[d] = x[:, d].min()
-    cell = np.empty((n, 3), np.int64)
-    for i in range(n):
-        for d in range(3):
-            cell[i, d] = int((x[i, d] - lo[d]) / radius) if d < dim else 0
-    keys = cell[:, 0] * 1000003 * 1009 + cell[:, 1] * 1009 + cell[:, 2]
-    order = np.argsort(keys)
-    sk = keys[order]
-    r2 = radius * radius
-    b1 = 1 if dim > 1 else 0
-    c1 = 1 if dim > 2 else 0
-    for i in range(n):
-        for a in range(-1, 2):
-            for b in range(-b1, b1 + 1):
-                for c in range(-c1, c1 + 1):
-                    key = (cell[i, 0] + a) * 1000003 * 1009 + (cell[i, 1] + b) * 1009 + cell[i, 2] + c
-                    j0 = np.searchsorted(sk, key)
-                    j = j0
-                    while j < n and sk[j] == key:
-                        k = order[j]
-                        if k != i:
-                            s2 = 0.0
-                            for d in range(dim):
-                                s2 += (x[i, d] - x[k, d]) ** 2
-                            if s2 <= r2:
-                                counts[i] += 1
-                        j += 1
+    for a in range(n):
+        if sel[a]:
+            for k in range(offsets[a], offsets[a + 1]):
+                if sel[idx[k]] and r[k] <= radius:
+                    counts[a] += 1
     return counts
 
 
@@ -113,11 +88,12 @@ class ImpactSpreading(Physics):
     def _sample(self, sim):
         P, c = sim.particles, self.config
         drop = (P["phase"] == self.k) & (P["mobile"] == 1)
-        x_all = P["x"][drop]
-        body = neighbour_counts(np.ascontiguousarray(x_all, dtype=np.float64), 1.5 * sim.dx) >= c.min_neighbours
-        self.detached.append(int((~body).sum()))
-        x = x_all[body]
-        m = P["m"][drop][body]
+        nb = sim.nbrs
+        counts = neighbour_counts(nb.offsets, nb.idx, nb.r, drop, 1.5 * sim.dx)
+        body = drop & (counts >= c.min_neighbours)
+        self.detached.append(int(drop.sum() - body.sum()))
+        x = P["x"][body]
+        m = P["m"][body]
         y = x[:, 1] - c.wall_y
         foot = x[y < 1.5 * sim.dx, 0]
         beta = (float(np.ptp(foot)) + sim.dx) / self.D if foot.size else 0.0

@@ -126,7 +126,10 @@ class Simulation:
         return self.pm.hook
 
     def setup(self) -> None:
-        """Plugins' setup (in stage order), then the generated loops of their pair terms."""
+        """The pair list at the initial positions (so that a plugin's setup may read it), the
+        plugins' setup (in stage order), then the generated loops of their pair terms."""
+        self.nbrs.mobile = self.particles["mobile"]
+        self.nbrs.update(self.particles["x"])
         self.hook.sphkit_setup(sim=self)
         for phys in self.physics.values():
             for name in phys.provides:
@@ -227,7 +230,7 @@ class Simulation:
         # forces a rebuild: every 20 steps that was a quarter of the dam break's rebuilds)
         if self.step - self._last_reorder >= self.reorder_every or self.step == 0:
             t0 = time.perf_counter()
-            stale = self.nbrs.needs_rebuild(self.particles["x"])
+            stale = self.step == 0 or self.nbrs.needs_rebuild(self.particles["x"])
             self.timers["neighbors"] += time.perf_counter() - t0
             if stale:
                 self.reorder()
