@@ -51,6 +51,10 @@ class Species(Physics):
         Y = scene.values("Y")
         if Y is not None and np.nanmax(np.nan_to_num(Y)) > 0:
             return True, f"vapour present (Y up to {np.nanmax(Y):g})"
+        from sphkit_plugins.physics.phase_change import evaporation_roles
+        liquid, _, why = evaporation_roles(scene)
+        if liquid is not None:
+            return True, f"vapour from evaporation ({why})"
         if "physics.species" in scene.sections:
             return True, "requested in the case (physics.species)"
         return False, "no vapour and no evaporating liquid in the scene"

@@ -46,9 +46,14 @@ def cmd_run(args) -> int:
     print(f"{s['status']}: {s['steps']} steps, {s['particles']} particles, wall {s['wall_s']:.1f} s "
           f"(compile {s['compile_s']:.1f} s) -> {out}/summary.json")
     for name, m in s["metrics"].items():
-        print(f"  {name}: value {m['value']:.5g}, reference {m['reference']:.5g}, "
-              f"error {m['error']:.4g} (tolerance {m['tolerance']:.3g})")
+        print(f"  {name}: " + ", ".join(f"{k} {_number(m.get(k))}" for k in ("value", "reference", "error"))
+              + f" (tolerance {_number(m.get('tolerance'))})")
     return EXIT_OK if s["status"] in ("completed", "stopped") else EXIT_UNSTABLE
+
+
+def _number(v) -> str:
+    """A metric entry for the console: numbers to 5 digits, none as '-'."""
+    return "-" if v is None else f"{v:.5g}" if isinstance(v, (int, float)) else str(v)
 
 
 def cmd_plugins(args) -> int:

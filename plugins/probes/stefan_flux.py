@@ -1,0 +1,113 @@
+"""The Stefan problem (the seed's evaporation check): a liquid at the bottom of a tube of
+height H evaporates into a gas whose top is held at Y = Y_H. Steady evaporation flux [seed]:
+
+    mdot'' = (rho_g D_v / H) ln((1 - Y_H) / (1 - Y_s))
+
+The measured flux is the liquid's mass loss per unit cross-section, -dM_l/dt, from the
+liquid mass sampled every step (a difference over `window` of the run's end, so no single
+particle or step decides it). H is measured, not assumed: from the liquid surface (midway
+between the last liquid and the first gas particle) to the held region's edge (midway between
+the last gas and the first held particle), since the Stefan flow carries the gas, and the
+held particles with it, upwards. Y_s and Y_H are the liquid's and the held region's own values.
+The approach to steady state is compared with the diffusion transient of a tube started at
+Y = Y_H, mdot''(t) = mdot''_ss [1 + 2 sum_n exp(-n^2 pi^2 D t / H^2)].
+"""
+from __future__ import annotations
+
+import numpy as np
+from pydantic import Field as F
+
+from sphkit.api import Physics, PluginConfig, hookimpl
+
+
+class StefanFluxConfig(PluginConfig):
+    liquid: str = F("liquid", description="the evaporating phase (bottom of the tube)")
+    gas: str = F("gas", description="the gas in the tube (has D_vapour)")
+    held: str = F("ambient", description="the phase above the tube that holds Y = Y_H (no D_vapour)")
+    axis: int = F(0, ge=0, le=2, description="the tube's axis")
+    window: float = F(0.1, gt=0.0, le=0.5, description="fraction of the run at its end over which the flux is averaged")
+    tolerance: float = F(0.02, gt=0.0, description="goal for the relative flux error")
+
+
+def transient_factor(t: np.ndarray, D: float, H: float, terms: int = 50) -> np.ndarray:
+    """1 + 2 sum exp(-n^2 pi^2 D t / H^2): the flux of a tube started at Y_H over its steady value."""
+    n = np.arange(1, terms + 1)[:, None]
+    t = np.maximum(np.asarray(t, float), 1e-300)
+    return 1.0 + 2.0 * np.exp(-(n * np.pi) ** 2 * D * t[None, :] / H ** 2).sum(axis=0)
+
+
+class StefanFlux(Physics):
+    name = "stefan_flux"
+    stage = "analysis"
+    section = "analysis"
+    summary = "Stefan-tube evaporation flux against the seed's steady formula"
+    Config = StefanFluxConfig
+
+    def setup(self, sim):
+        c = self.config
+        self.k = {n: self.phase_index(sim, getattr(c, n), n) for n in ("liquid", "gas", "held")}
+        props = sim.scene.phases
+        self.D = props[c.gas].get("D_vapour") or 0.0
+        if self.D <= 0:
+            raise ValueError(f"analysis.stefan_flux.gas: phase {c.gas!r} has no D_vapour")
+        P = sim.particles
+        lo = np.array(sim.case.domain.lo, float)
+        hi = np.array(sim.case.domain.hi, float)
+        self.area = float(np.prod(np.delete(hi - lo, c.axis))) if sim.dim > 1 else 1.0
+        self.samples: list[tuple[float, float, float, float]] = []
+        self._ref = float('nan')
+        self._sample(sim)
+
+    def _planes(self, sim) -> tuple[float, float]:
+        P = sim.particles
+        x = P["x"][:, self.config.axis]
+        ph = P["phase"]
+        liq, gas, held = (x[ph == self.k[n]] for n in ("liquid", "gas", "held"))
+        return 0.5 * (liq.max() + gas.min()), 0.5 * (gas.max() + held.min())
+
+    def _sample(self, sim) -> None:
+        P = sim.particles
+        M = float(P["m"][P["phase"] == self.k["liquid"]].sum())
+        bottom, top = self._planes(sim)
+        self.samples.append((sim.t, M, bottom, top))
+
+    def after_step(self, sim):
+        self._sample(sim)
+
+    def _mean(self, sim, key: str, field: str) -> float:
+        P = sim.particles
+        return float(np.mean(P[field][P["phase"] == self.k[key]]))
+
+    def reference(self, sim, H: float) -> float:
+        c = self.config
+        rho_g = sim.scene.phases[c.gas]["rho0"]
+        Y_s, Y_H = self._mean(sim, "liquid", "Y"), self._mean(sim, "held", "Y")
+        return rho_g * self.D / H * np.log((1.0 - Y_H) / (1.0 - Y_s))
+
+    def series(self):
+        t, M, bottom, top = np.array(self.samples).T
+        flux = -np.gradient(M, t) / self.area if t.size > 2 else np.zeros_like(t)
+        return {"t": t, "flux": flux, "steady_flux": np.full_like(t, self._ref),
+                "diffusion_transient": self._ref * transient_factor(t, self.D, float(np.mean(top - bottom))),
+                "H": top - bottom}
+
+    def diagnostics(self, sim):
+        t, M, bottom, top = np.array(self.samples).T
+        start = t[-1] * (1.0 - self.config.window)
+        sel = t >= start
+        slope = np.polyfit(t[sel], M[sel], 1)[0]
+        flux = -slope / self.area
+        H = float(np.mean(top[sel] - bottom[sel]))
+        self._ref = ref = float(self.reference(sim, H))
+        err = abs(flux - ref) / ref
+        return {
+            "stefan_flux": {"value": flux, "reference": ref, "error": err, "tolerance": self.config.tolerance},
+            "tube_height": {"value": H, "reference": float(top[0] - bottom[0]),
+                            "error": abs(H - (top[0] - bottom[0])) / (top[0] - bottom[0]), "tolerance": None},
+            "Y_s": {"value": self._mean(sim, "liquid", "Y"), "reference": None, "error": None, "tolerance": None},
+        }
+
+
+@hookimpl
+def sphkit_physics():
+    return [StefanFlux]
