@@ -1,29 +1,33 @@
-# The Stefan problem [seed]: water at the bottom of a tube of height H evaporates into air at
-# 20 C; above the tube the air holds Y = Y_H = 0 (a gas phase without D_vapour keeps its Y).
-# Steady flux mdot'' = (rho_g D_v / H) ln((1 - Y_H) / (1 - Y_s)); the air starts at Y_H, so the
-# flux falls to it from above (reached to 5e-5 by t = H^2/D). 1D, flow on: the vapour's mass
-# enters the air's continuity and the Stefan flow (1.7e-4 m/s) carries the air up; isothermal
-# (latent heat off: the reference holds the liquid at T). Water and air from the seed's table;
-# the CoolProp backend: --set materials.backend=coolprop.
+# The Stefan problem [seed]: water at the bottom of a tube of height H = 2 mm evaporates into
+# air at 20 C; above the tube (x > H) the air is held at Y = Y_H = 0 (a reservoir fixed in space,
+# physics.open_boundary) and leaves through the top. Steady flux
+#   mdot'' = (rho_g D_v / H) ln((1 - Y_H) / (1 - Y_s)).
+# The air starts at Y_H, so the flux falls to it from above (to 5e-5 of it by t = H^2/D = 0.2 s).
+# 1D with flow: the vapour's mass enters the air's continuity and the Stefan flow (1.7e-4 m/s)
+# carries the air up and out; isothermal (latent heat off: the reference holds the liquid at T).
+# Water and air from the seed's table; the CoolProp backend: --set materials.backend=coolprop.
 name: stefan
 description: Stefan tube, water evaporating into air (1D, isothermal), steady flux against the seed's formula
 dimension: 1
-domain: {lo: [-5.0e-4], hi: [6.5e-3]}
-resolution: {nx: 140, h_over_dx: 1.3, kernel: cubic_spline}
+parameters: {H: 2.0e-3, Y_s0: 0.01652}
+domain: {lo: [-5.0e-4], hi: [3.0e-3]}
+resolution: {nx: 70, h_over_dx: 1.3, kernel: cubic_spline}
 materials: {pair: water/air}
 phases:
-  liquid: {sound_speed: 1.0, p_background: 0.0}
-  gas: {sound_speed: 1.0, p_background: 0.0}
-  ambient: {rho0: 1.2, mu: 2.0e-5, sound_speed: 1.0, p_background: 0.0}
+  liquid: {sound_speed: 1.0, p_background: 1.0}
+  gas: {sound_speed: 1.0, p_background: 1.0}
 bodies:
+  - {name: bottom, shape: box, role: wall, lo: [-6.5e-4], hi: [-5.0e-4]}
+  - {name: top, shape: box, role: wall, lo: [3.0e-3], hi: [3.15e-3]}
   - {name: water, shape: box, lo: [-5.0e-4], hi: [0.0], phase: liquid, temperature: 293.15}
-  - {name: tube, shape: box, lo: [0.0], hi: [2.0e-3], phase: gas, temperature: 293.15, fields: {Y: 0.0}}
-  - {name: open_end, shape: box, lo: [2.0e-3], hi: [6.0e-3], phase: ambient, temperature: 293.15, fields: {Y: 0.0}}
+  - {name: air, shape: box, lo: [0.0], hi: [3.0e-3], phase: gas, temperature: 293.15,
+     fields: {Y: "Y_s0 * maximum(1 - x / H, 0)**2"}}
 physics:
   phase_change: {latent_heat: false}
+  open_boundary: {where: "x > H", hold: {Y: 0.0}}
   surface_tension: {enabled: false}
   momentum: {interface_repulsion: 0.0}
 analysis:
-  stefan_flux: {liquid: liquid, gas: gas, held: ambient}
+  stefan_flux: {liquid: liquid, gas: gas, mouth: 2.0e-3}
 time: {t_end: 0.2}
 output: {snapshots: 5, pictures: 2, color_by: Y}

@@ -183,7 +183,7 @@ class PhaseChange(Physics):
         self.p_amb = self.ambient_pressure(sim.case)
         self.D_v = np.nan_to_num(sim.phases["D_vapour"]) if "D_vapour" in sim.phases else np.zeros(len(names))
         P = sim.particles
-        T = P["T"][P["phase"] == self.liquid]
+        T = P["T"][self._liquid(P)]
         if T.size and (np.isnan(T).any() or T.min() < self.table.T0 or T.max() > self.table.T_max):
             raise ValueError(f"phase_change: liquid temperatures {np.nanmin(T):.1f}..{np.nanmax(T):.1f} K "
                              f"are outside the saturation table {self.table.T0:g}..{self.table.T_max:g} K "
@@ -192,16 +192,17 @@ class PhaseChange(Physics):
             raise ValueError(f"phases.{liquid}.cp is needed for the latent-heat sink; set it, or "
                              "physics.phase_change.latent_heat: false")
         self.cp = np.nan_to_num(sim.phases["cp"], nan=1.0) if "cp" in sim.phases else np.ones(len(names))
-        fluid = P["mobile"] == 1
-        self.mass0 = float(P["m"][fluid].sum())
-        self.liquid_mass0 = float(P["m"][P["phase"] == self.liquid].sum())
+        self.liquid_mass0 = float(P["m"][self._liquid(P)].sum())
         self.vapour0 = self.vapour_mass(sim)
         self.max_mass_error = 0.0
+
+    def _liquid(self, P) -> np.ndarray:
+        return (P["phase"] == self.liquid) & (P["mobile"] == 1)
 
     def vapour_mass(self, sim) -> float:
         """Vapour in the gas, sum m Y over the gas particles [kg (per m^(3-dim))]."""
         P = sim.particles
-        gas = np.isin(P["phase"], self.gases)
+        gas = np.isin(P["phase"], self.gases) & (P["mobile"] == 1)
         return float(np.sum(P["m"][gas] * P["Y"][gas]))
 
     def pair_terms(self, scene):
@@ -224,7 +225,7 @@ class PhaseChange(Physics):
 
     def rates(self, sim):
         P = sim.particles
-        liquid = P["phase"] == self.liquid
+        liquid = self._liquid(P)
         if np.isnan(P["Y"][liquid]).any():
             T = P["T"][liquid]
             raise FloatingPointError(f"phase_change: a liquid temperature ({T.min():.1f}..{T.max():.1f} K) left "
@@ -240,13 +241,16 @@ class PhaseChange(Physics):
         return self.config.mass_cfl * float(np.min(P["m"][losing] / -dm[losing]))
 
     def after_step(self, sim):
-        P = sim.particles
-        total = float(P["m"][P["mobile"] == 1].sum())
-        self.max_mass_error = max(self.max_mass_error, abs(total - self.mass0) / self.mass0)
+        """The transfer's own balance: what the liquid loses, the gas gains (sum of dm/dt over
+        all particles against the transfer rate); splits, merges and outflow are not its part."""
+        dm = sim.particles.rate("m")
+        moved = 0.5 * float(np.abs(dm).sum())
+        if moved > 0:
+            self.max_mass_error = max(self.max_mass_error, abs(float(dm.sum())) / moved)
 
     def diagnostics(self, sim):
         P = sim.particles
-        liquid_mass = float(P["m"][P["phase"] == self.liquid].sum())
+        liquid_mass = float(P["m"][self._liquid(P)].sum())
         evaporated = self.liquid_mass0 - liquid_mass
         vapour_gain = self.vapour_mass(sim) - self.vapour0
         scale = max(abs(evaporated), 1e-300)

@@ -4,11 +4,11 @@ height H evaporates into a gas whose top is held at Y = Y_H. Steady evaporation 
     mdot'' = (rho_g D_v / H) ln((1 - Y_H) / (1 - Y_s))
 
 The measured flux is the liquid's mass loss per unit cross-section, -dM_l/dt, from the
-liquid mass sampled every step (a difference over `window` of the run's end, so no single
-particle or step decides it). H is measured, not assumed: from the liquid surface (midway
-between the last liquid and the first gas particle) to the held region's edge (midway between
-the last gas and the first held particle), since the Stefan flow carries the gas, and the
-held particles with it, upwards. Y_s and Y_H are the liquid's and the held region's own values.
+liquid mass sampled every step (a linear fit over `window` of the run's end, so no single
+particle or step decides it). H runs from the liquid surface (midway between the last liquid
+and the first gas particle, measured) to the tube's mouth `mouth`, where the gas is held at
+Y_H (physics.open_boundary). Y_s and Y_H are the mean Y of the liquid's particles and of the
+gas particles above the mouth.
 The approach to steady state is compared with the diffusion transient of a tube started at
 Y = Y_H, mdot''(t) = mdot''_ss [1 + 2 sum_n exp(-n^2 pi^2 D t / H^2)].
 """
@@ -23,7 +23,7 @@ from sphkit.api import Physics, PluginConfig, hookimpl
 class StefanFluxConfig(PluginConfig):
     liquid: str = F("liquid", description="the evaporating phase (bottom of the tube)")
     gas: str = F("gas", description="the gas in the tube (has D_vapour)")
-    held: str = F("ambient", description="the phase above the tube that holds Y = Y_H (no D_vapour)")
+    mouth: float = F(description="position of the tube's open end along the axis, above which Y = Y_H is held [m]")
     axis: int = F(0, ge=0, le=2, description="the tube's axis")
     window: float = F(0.1, gt=0.0, le=0.5, description="fraction of the run at its end over which the flux is averaged")
     tolerance: float = F(0.02, gt=0.0, description="goal for the relative flux error")
@@ -45,7 +45,7 @@ class StefanFlux(Physics):
 
     def setup(self, sim):
         c = self.config
-        self.k = {n: self.phase_index(sim, getattr(c, n), n) for n in ("liquid", "gas", "held")}
+        self.k = {n: self.phase_index(sim, getattr(c, n), n) for n in ("liquid", "gas")}
         props = sim.scene.phases
         self.D = props[c.gas].get("D_vapour") or 0.0
         if self.D <= 0:
@@ -61,13 +61,13 @@ class StefanFlux(Physics):
     def _planes(self, sim) -> tuple[float, float]:
         P = sim.particles
         x = P["x"][:, self.config.axis]
-        ph = P["phase"]
-        liq, gas, held = (x[ph == self.k[n]] for n in ("liquid", "gas", "held"))
-        return 0.5 * (liq.max() + gas.min()), 0.5 * (gas.max() + held.min())
+        ph = np.where(P["mobile"] == 1, P["phase"], -1)
+        liq, gas = (x[ph == self.k[n]] for n in ("liquid", "gas"))
+        return 0.5 * (liq.max() + gas.min()), self.config.mouth
 
     def _sample(self, sim) -> None:
         P = sim.particles
-        M = float(P["m"][P["phase"] == self.k["liquid"]].sum())
+        M = float(P["m"][(P["phase"] == self.k["liquid"]) & (P["mobile"] == 1)].sum())
         bottom, top = self._planes(sim)
         self.samples.append((sim.t, M, bottom, top))
 
@@ -76,11 +76,17 @@ class StefanFlux(Physics):
 
     def _mean(self, sim, key: str, field: str) -> float:
         P = sim.particles
-        return float(np.mean(P[field][P["phase"] == self.k[key]]))
+        sel = (P["phase"] == self.k["gas" if key == "held" else key]) & (P["mobile"] == 1)
+        if key == "held":
+            sel &= P["x"][:, self.config.axis] > self.config.mouth
+        return float(np.mean(P[field][sel]))
 
     def reference(self, sim, H: float) -> float:
         c = self.config
-        rho_g = sim.scene.phases[c.gas]["rho0"]
+        P = sim.particles
+        x = P["x"][:, c.axis]
+        tube = (P["phase"] == self.k["gas"]) & (P["mobile"] == 1) & (x < c.mouth)
+        rho_g = float(np.mean(P["rho"][tube]))  # the gas's density in the tube (it rises in a closed tube)
         Y_s, Y_H = self._mean(sim, "liquid", "Y"), self._mean(sim, "held", "Y")
         return rho_g * self.D / H * np.log((1.0 - Y_H) / (1.0 - Y_s))
 
