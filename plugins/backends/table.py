@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from sphkit.api import hookimpl
-from sphkit.materials import Backend, Material, MaterialError, clausius_clapeyron, table_from
+from sphkit.materials import Backend, Material, MaterialError, clausius_clapeyron, fluids, table_from
 
 
 class TableBackend(Backend):
@@ -13,7 +13,8 @@ class TableBackend(Backend):
     summary = "the fluid files' constants; Clausius-Clapeyron saturation (seed)"
 
     def has(self, fluid):
-        return True
+        """Only fluids with a data file: the table knows no fluid by name."""
+        return fluid.name in fluids()
 
     def resolve(self, fluid, T_ref, p_ref, T_grid, fallback):
         props = {k: q.value for k, q in fluid.properties.items()}

@@ -330,7 +330,8 @@ def _apply_materials(raw: dict, offers: dict[str, Offer], pm) -> dict:
         section = MaterialsSection.model_validate(raw["materials"])
         materials = resolve_materials(section, material_backends(pm))
         wanted = {"rho0"} | {k for o in offers.values() for k in o.cls.phase_properties}
-        values = phase_properties_from(materials, wanted)
+        given = {p: set(v or {}) for p, v in (raw.get("phases") or {}).items() if isinstance(v, dict) or v is None}
+        values = phase_properties_from(materials, wanted, given)
     except ValidationError as exc:
         raise CaseError(format_errors(exc).replace("  ", "  materials.", 1)) from None
     except MaterialError as exc:
@@ -345,7 +346,18 @@ def _apply_materials(raw: dict, offers: dict[str, Offer], pm) -> dict:
                 materials[phase].sources[key] = f"case file (phases.{phase}.{key})"
             else:
                 entry[key] = value
+        _note_case_values(materials[phase], phase, entry)
     return materials
+
+
+def _note_case_values(mat, phase: str, entry: dict) -> None:
+    """Values the case gives where the material had none: the plan names the case as source."""
+    for key in [k for k in mat.missing if isinstance(entry.get(k), (int, float))]:
+        mat.properties[key] = entry[key]
+        mat.sources[key] = f"case file (phases.{phase}.{key})"
+        del mat.missing[key]
+    if "D_vapour" in entry and mat.state == "gas":
+        mat.sources["D_vapour"] = f"case file (phases.{phase}.D_vapour)"
 
 
 def case_json(case: BaseModel) -> str:

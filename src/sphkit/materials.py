@@ -7,6 +7,7 @@ called here, at set-up, never inside the time loop.
 """
 from __future__ import annotations
 
+import difflib
 import math
 from dataclasses import dataclass, field
 from importlib import resources
@@ -24,6 +25,11 @@ P_ATM = 101325.0  # Pa
 #: Properties a fluid file may carry, with their units.
 PROPERTY_UNITS = {"rho0": "kg/m^3", "mu": "Pa s", "kappa": "W/(m K)", "cp": "J/(kg K)",
                   "M": "kg/mol", "h_v": "J/kg", "T_B": "K", "sigma": "N/m"}
+
+#: What a fluid without a data file must get from its backends, by state (the data files say
+#: for themselves what they carry).
+EXPECTED = {"liquid": ("rho0", "mu", "kappa", "cp", "M", "sigma", "h_v", "T_B"),
+            "gas": ("rho0", "mu", "kappa", "cp", "M")}
 
 
 class MaterialError(ValueError):
@@ -89,13 +95,41 @@ def _key(name: str) -> str:
     return "".join(ch for ch in name.lower() if ch.isalnum())
 
 
-def canonical(name: str) -> str:
-    """Resolve a fluid name or alias (case, '-' and spaces ignored) to its canonical name."""
+def data_file_name(name: str) -> str | None:
+    """The canonical name of the data file a fluid name or alias means, or None."""
     wanted = _key(name)
     for f in fluids().values():
         if wanted in {_key(f.name), *(_key(a) for a in f.aliases)}:
             return f.name
-    raise MaterialError(f"unknown fluid {name!r}; known: {', '.join(sorted(fluids()))}")
+    return None
+
+
+def canonical(name: str) -> str:
+    """Resolve a fluid name or alias (case, '-' and spaces ignored) to its data file's name."""
+    found = data_file_name(name)
+    if found is None:
+        raise MaterialError(f"unknown fluid {name!r}; data files: {', '.join(sorted(fluids()))}")
+    return found
+
+
+def close_matches(name: str, backends: dict[str, tuple["Backend", str]] | None = None) -> list[str]:
+    """Fluid names like `name` (difflib), each with who has it: 'Ethanol (coolprop)'."""
+    names: dict[str, tuple[str, list[str]]] = {}
+    for f in fluids().values():
+        for n in (f.name, *f.aliases):
+            names.setdefault(_key(n), (f.name, ["data file"]))
+    for bname, (b, _) in sorted((backends or {}).items()):
+        if b.available()[0]:
+            for n in b.known_fluids():
+                entry = names.setdefault(_key(n), (n, []))
+                if bname not in entry[1]:
+                    entry[1].append(bname)
+    merged: dict[str, list[str]] = {}
+    for h in difflib.get_close_matches(_key(name), list(names), n=8, cutoff=0.6):
+        shown, where = names[h]
+        have = merged.setdefault(shown, [])
+        have += [w for w in where if w not in have]
+    return [f"{shown} ({', '.join(where)})" for shown, where in list(merged.items())[:5]]
 
 
 # --- what a backend returns -----------------------------------------------------------------
@@ -168,13 +202,21 @@ class Material:
     sources: dict[str, str]
     saturation: SaturationTable | None = None
     vapour_diffusivity: dict[str, tuple[float, str]] = field(default_factory=dict)
+    #: property -> why no backend gave it (filled for fluids without a data file)
+    missing: dict[str, str] = field(default_factory=dict)
 
 
 class Backend:
-    """A material backend: a name, the fluids it has, and how it resolves one."""
+    """A material backend: a name, the fluids it has, and how it resolves one.
+
+    A backend that knows fluids by name (a property library) sets `file_key`, the data-file
+    field that names a fluid in it, and overrides `known_fluids`, `by_name` and
+    `saturation_temperature`; its fluids then need no data file.
+    """
 
     name = ""
     summary = ""
+    file_key: str | None = None
 
     def available(self) -> tuple[bool, str]:
         """Whether it can run here (its library imports), and why not."""
@@ -182,6 +224,18 @@ class Backend:
 
     def has(self, fluid: FluidFile) -> bool:
         raise NotImplementedError
+
+    def known_fluids(self) -> list[str]:
+        """The fluids it knows by name, without a data file (for listings and close matches)."""
+        return []
+
+    def by_name(self, name: str) -> str | None:
+        """Its own name for a fluid name or alias (case, '-' and spaces ignored), or None."""
+        return None
+
+    def saturation_temperature(self, fluid: FluidFile, p: float) -> float | None:
+        """T_sat(p) of the fluid, to decide the state of a fluid without a data file."""
+        return None
 
     def resolve(self, fluid: FluidFile, T_ref: float, p_ref: float, T_grid: np.ndarray,
                 fallback: "Backend | None") -> Material:
@@ -206,6 +260,9 @@ class MaterialChoice(BaseModel):
     fluid: str = Field(description="fluid name or alias, e.g. n-heptane, isooctane, N2")
     backend: str = Field("table", description="table | coolprop | cantera | a plugin's backend")
     fallback: str = Field("table", description="backend for what `backend` cannot give")
+    state: Literal["liquid", "gas"] | None = Field(
+        None, description="liquid | gas; default: the data file's, or for a fluid without one, "
+                          "liquid if T_ref < T_sat(p_ref)")
 
 
 class MaterialsSection(BaseModel):
@@ -248,19 +305,81 @@ def resolve_materials(section: MaterialsSection, backends: dict[str, tuple[Backe
     out = {}
     for phase, choice in section.choices().items():
         where = f"materials.{phase}"
-        try:
-            fluid = fluids()[canonical(choice.fluid)]
-        except MaterialError as exc:
-            raise MaterialError(f"{where}.fluid: {exc}") from None
         backend = _backend(backends, choice.backend, f"{where}.backend")
         fallback = _backend(backends, choice.fallback, f"{where}.fallback")
+        fluid = find_fluid(choice, backend, backends, section.T_ref, section.p_ref, where)
         if not backend.has(fluid):
-            having = [n for n, (b, _) in backends.items() if b.has(fluid) and b.available()[0]]
+            having = [n for n, (b, _) in backends.items() if b.available()[0] and b.has(fluid)]
             raise MaterialError(f"{where}.backend: {choice.backend} has no fluid {fluid.name!r}; "
-                                f"backends that have it: {', '.join(having)}")
-        out[phase] = backend.resolve(fluid, section.T_ref, section.p_ref, T_grid,
-                                     fallback if fallback is not backend else None)
+                                f"backends that have it: {', '.join(having) or 'none'}")
+        helper = fallback if fallback is not backend and fallback.has(fluid) else None
+        mat = backend.resolve(fluid, section.T_ref, section.p_ref, T_grid, helper)
+        if fluid.name not in fluids():
+            _note_missing(mat, backend, helper)
+        out[phase] = mat
     return out
+
+
+def find_fluid(choice: MaterialChoice, backend: Backend, backends: dict[str, tuple[Backend, str]],
+               T_ref: float, p_ref: float, where: str) -> FluidFile:
+    """The fluid a phase names: its data file, or one the chosen backend knows by name."""
+    known = data_file_name(choice.fluid)
+    if known is not None:
+        fluid = _named_in_backends(fluids()[known], backends)
+        if choice.state is not None and choice.state != fluid.state:
+            raise MaterialError(f"{where}.state: materials/{known}.yaml describes {known} as a "
+                                f"{fluid.state}; its constants hold for that state only")
+        return fluid
+    own = backend.by_name(choice.fluid) if backend.file_key else None
+    if own is None:
+        raise MaterialError(f"{where}.fluid: {unknown_fluid_message(choice.fluid, backend, backends)}")
+    ids = {b.file_key: b.by_name(choice.fluid) for b, _ in backends.values()
+           if b.file_key in FluidFile.model_fields and b.available()[0]}
+    state = choice.state or _state_from_saturation(backend, own, ids, T_ref, p_ref, where)
+    return FluidFile(name=own, aliases=[choice.fluid], state=state, properties={},
+                     **{k: v for k, v in ids.items() if v})
+
+
+def _named_in_backends(fluid: FluidFile, backends) -> FluidFile:
+    """A data file with the backend names it leaves out filled in where a backend knows it."""
+    update = {}
+    for b, _ in backends.values():
+        if b.file_key in FluidFile.model_fields and getattr(fluid, b.file_key) is None and b.available()[0]:
+            own = next((o for o in map(b.by_name, (fluid.name, *fluid.aliases)) if o), None)
+            if own:
+                update[b.file_key] = own
+    return fluid.model_copy(update=update) if update else fluid
+
+
+def _state_from_saturation(backend: Backend, own: str, ids: dict, T_ref: float, p_ref: float,
+                           where: str) -> str:
+    """Liquid if T_ref < T_sat(p_ref) by the backend's saturation curve, else gas."""
+    probe = FluidFile(name=own, state="gas", properties={}, **{k: v for k, v in ids.items() if v})
+    T_sat = backend.saturation_temperature(probe, p_ref)
+    if T_sat is None:
+        raise MaterialError(f"{where}.state: {backend.name} finds no saturation temperature of "
+                            f"{own} at {p_ref:g} Pa; set {where}.state to liquid or gas")
+    return "liquid" if T_ref < T_sat else "gas"
+
+
+def unknown_fluid_message(name: str, backend: Backend, backends) -> str:
+    """Why `name` is not a fluid of `backend`: who else knows it, or the closest names."""
+    others = [n for n, (b, _) in sorted(backends.items()) if b.available()[0] and b.by_name(name)]
+    if others:
+        return (f"{backend.name} has no fluid {name!r} (no data file materials/{name}.yaml, and "
+                f"{backend.name} does not know the name); backends that know it: {', '.join(others)}")
+    close = close_matches(name, backends)
+    hint = f"close matches: {', '.join(close)}" if close else "no close match"
+    return (f"unknown fluid {name!r}: no data file and no backend knows the name; {hint} "
+            "(`sphkit materials` lists every fluid)")
+
+
+def _note_missing(mat: Material, backend: Backend, fallback: Backend | None) -> None:
+    """Record the properties a fluid without a data file did not get, and why."""
+    for key in EXPECTED[mat.state]:
+        if key not in mat.properties and key not in mat.missing:
+            via = f" or its fallback {fallback.name}" if fallback else ""
+            mat.missing[key] = f"{backend.name}{via} does not give it"
 
 
 def _backend(backends, name: str, where: str) -> Backend:
@@ -273,22 +392,63 @@ def _backend(backends, name: str, where: str) -> Backend:
     return backend
 
 
-def phase_properties_from(materials: dict[str, Material], wanted: set[str]) -> dict[str, dict[str, float]]:
+def phase_properties_from(materials: dict[str, Material], wanted: set[str],
+                          given: dict[str, set[str]] | None = None) -> dict[str, dict[str, float]]:
     """Per-phase property values for the case's `phases`, limited to the names plugins declare.
 
-    A gas phase gets `D_vapour`, the diffusivity of the vapour of the section's liquid.
+    A gas phase gets `D_vapour`, the diffusivity of the vapour of the section's liquid. A
+    wanted property that no backend gave and the case does not set (`given`: phase -> keys
+    written in `phases:`) is an error naming the property and the fix.
     """
-    liquids = [m.fluid for m in materials.values() if m.state == "liquid"]
+    given = given or {}
+    liquids = [m for m in materials.values() if m.state == "liquid"]
     out: dict[str, dict[str, float]] = {}
     for phase, mat in materials.items():
         props = {k: v for k, v in mat.properties.items() if k in wanted}
-        if mat.state == "gas" and "D_vapour" in wanted and liquids:
-            d = mat.vapour_diffusivity.get(liquids[0])
-            if d is None:
-                raise MaterialError(f"materials.{phase}: {mat.fluid} has no vapour diffusivity for "
-                                    f"{liquids[0]}; add it to materials/{mat.fluid}.yaml or set "
-                                    f"phases.{phase}.D_vapour")
-            props["D_vapour"] = d[0]
-            mat.sources["D_vapour"] = d[1]
+        here = given.get(phase, set())
+        lacking = sorted(k for k in mat.missing if k in wanted and k not in here)
+        if lacking:
+            raise MaterialError(missing_message(phase, mat, lacking))
+        if mat.state == "gas" and "D_vapour" in wanted and liquids and "D_vapour" not in here:
+            value, source = vapour_diffusivity(phase, mat, liquids[0])
+            props["D_vapour"] = value
+            mat.sources["D_vapour"] = source
         out[phase] = props
     return out
+
+
+def missing_message(phase: str, mat: Material, keys: list[str]) -> str:
+    """The error for properties no backend gives a fluid without a data file."""
+    reasons: dict[str, list[str]] = {}
+    for k in keys:
+        reasons.setdefault(mat.missing[k], []).append(f"{k} [{PROPERTY_UNITS.get(k, '?')}]")
+    what = "; ".join(f"{', '.join(ks)}: {why}" for why, ks in reasons.items())
+    sets = ", ".join(f"phases.{phase}.{k}" for k in keys)
+    return (f"materials.{phase}: {mat.fluid} ({mat.state}, backend {mat.backend}) has no data file "
+            f"and no value for {', '.join(keys)} ({what}); set {sets} in the case, name a fallback "
+            f"backend that has the fluid (materials.{phase}.fallback), or add a data file "
+            f"materials/{_key(mat.fluid)}.yaml (docs/materials.md)")
+
+
+def vapour_diffusivity(phase: str, gas: Material, liquid: Material) -> tuple[float, str]:
+    """D of the liquid's vapour in the gas, from the gas's data (matched by name), or an error."""
+    wanted = _liquid_keys(liquid)
+    for other, (value, source) in gas.vapour_diffusivity.items():
+        if _key(other) in wanted:
+            return value, source
+    file = (f"materials/{gas.fluid}.yaml" if gas.fluid in fluids()
+            else f"a data file materials/{_key(gas.fluid)}.yaml")
+    raise MaterialError(f"materials.{phase}: no vapour diffusivity of {liquid.fluid} in {gas.fluid} "
+                        f"(neither a data file nor backend {gas.backend} gives it); set "
+                        f"phases.{phase}.D_vapour [m^2/s] in the case, or add {liquid.fluid} under "
+                        f"vapour_diffusivity in {file}")
+
+
+def _liquid_keys(liquid: Material) -> set[str]:
+    """Normalised names a liquid goes by: its own, its data file's aliases and backend names."""
+    keys = {_key(liquid.fluid)}
+    f = fluids().get(liquid.fluid)
+    if f is not None:
+        keys |= {_key(a) for a in f.aliases}
+        keys |= {_key(n) for n in (f.coolprop, f.cantera) if n}
+    return keys
