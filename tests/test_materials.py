@@ -158,3 +158,106 @@ def test_user_backend_from_a_case_plugin(tmp_path):
     case, offers, _ = validate_case(raw, base_dir=tmp_path)
     assert case.phases["liquid"].rho0 == 998.0
     assert case.resolved_materials["liquid"].backend == "constant_water"
+
+
+# --- fluids a backend knows by name, with no data file ----------------------------------------
+# Independent reference values for ethanol and n-dodecane (not CoolProp's):
+#   CRC Handbook of Chemistry and Physics (97th ed., 2016), "Physical constants of organic
+#   compounds" and "Enthalpy of vaporization": ethanol rho(20 C) = 0.7893 g/cm^3,
+#   T_b = 78.29 C = 351.44 K, Delta_vap H(T_b) = 38.56 kJ/mol (/ 46.068 g/mol = 8.37e5 J/kg),
+#   p_vap(25 C) = 7.87 kPa; n-dodecane rho(20 C) = 0.7495 g/cm^3, T_b = 216.32 C = 489.47 K.
+#   Jasper, J. Phys. Chem. Ref. Data 1 (1972) 841: ethanol sigma = 24.05 - 0.0832 t mN/m,
+#   22.39 mN/m at 20 C.
+
+def test_ethanol_on_coolprop_needs_no_data_file(backends):
+    assert "ethanol" not in fluids()
+    mat = resolve(backends, liquid={"fluid": "ethanol", "backend": "coolprop"})["liquid"]
+    assert (mat.fluid, mat.state, mat.missing) == ("Ethanol", "liquid", {})
+    P = mat.properties
+    assert P["rho0"] == pytest.approx(789.3, rel=5e-3)  # measured 789.34
+    assert P["T_B"] == pytest.approx(351.44, abs=0.5)  # measured 351.57
+    assert P["h_v"] == pytest.approx(8.37e5, rel=0.03)  # measured 8.496e5 (+1.5 %)
+    assert P["sigma"] == pytest.approx(0.02239, rel=0.03)  # measured 0.02237
+    assert P["M"] == pytest.approx(0.046068, rel=1e-3)
+    p, h = mat.saturation.at([298.15, P["T_B"]])
+    assert p[0] == pytest.approx(7.87e3, rel=0.03)  # measured 7886 Pa
+    assert p[1] == pytest.approx(101325.0, rel=2e-3) and h[1] == pytest.approx(P["h_v"], rel=1e-3)
+    assert "coolprop Ethanol" in mat.sources["rho0"]
+
+
+@pytest.mark.parametrize("name", ["n-Dodecane", "dodecane", "N-DODECANE", "nc12h26"])
+def test_n_dodecane_resolves_by_name_and_alias(backends, name):
+    mat = resolve(backends, liquid={"fluid": name, "backend": "coolprop"})["liquid"]
+    assert mat.fluid == "n-Dodecane" and mat.state == "liquid"
+    assert mat.properties["rho0"] == pytest.approx(749.5, rel=5e-3)  # measured 749.36
+    assert mat.properties["T_B"] == pytest.approx(489.47, abs=0.5)  # measured 489.44, above the table
+    assert mat.saturation.T0 == pytest.approx(263.6, abs=0.1)  # the table starts at the triple point
+
+
+def test_state_from_saturation_or_from_the_case(backends):
+    hot = resolve(backends, liquid={"fluid": "ethanol", "backend": "coolprop"}, T_ref=360.0)["liquid"]
+    assert hot.state == "gas" and hot.saturation is None  # 360 K > T_B = 351.6 K
+    assert hot.properties["rho0"] == pytest.approx(101325 * 0.046068 / (R_GAS * 360.0), rel=0.03)
+    vapour = resolve(backends, gas={"fluid": "ethanol", "backend": "coolprop", "state": "gas"})["gas"]
+    assert vapour.state == "gas" and "saturated vapour at 293.15 K" in vapour.sources["rho0"]
+    from sphkit.materials import MaterialError
+    with pytest.raises(MaterialError, match="describes water as a liquid"):
+        resolve(backends, gas={"fluid": "water", "backend": "coolprop", "state": "gas"})
+
+
+def test_cantera_knows_its_pure_fluids_by_name(backends):
+    names = backends["cantera"][0].known_fluids()
+    assert {"water", "nitrogen", "methane", "oxygen", "carbon-dioxide", "heptane"} <= set(names)
+    mat = resolve(backends, gas={"fluid": "CH4", "backend": "cantera", "fallback": "coolprop"})["gas"]
+    assert mat.fluid == "methane" and mat.state == "gas" and mat.missing == {}
+    assert mat.properties["M"] == pytest.approx(0.01604, rel=1e-3)
+    assert "fallback coolprop" in mat.sources["mu"] and "cantera methane" in mat.sources["rho0"]
+
+
+def test_unknown_name_lists_close_matches(backends):
+    from sphkit.materials import MaterialError
+    with pytest.raises(MaterialError, match=r"unknown fluid 'ethanl'.*close matches: Ethanol \(coolprop\)"):
+        resolve(backends, liquid={"fluid": "ethanl", "backend": "coolprop"})
+    with pytest.raises(MaterialError, match="table has no fluid 'ethanol'.*backends that know it: coolprop"):
+        resolve(backends, liquid={"fluid": "ethanol"})
+
+
+def evaporating_case(liquid="ethanol", phases=None):
+    return material_case({"liquid": {"fluid": liquid, "backend": "coolprop"},
+                          "gas": {"fluid": "air", "backend": "coolprop"}}, phases)
+
+
+def test_ethanol_air_case_validates_and_offers_the_saturation_table():
+    with pytest.raises(CaseError, match=r"no vapour diffusivity of Ethanol in air.*set phases\.gas\.D_vapour"):
+        validate_case(evaporating_case())
+    # 1.2e-5 m^2/s: a round test value; the test checks only that the case's value is used
+    case, _, _ = validate_case(evaporating_case(phases={"gas": {"D_vapour": 1.2e-5}}))
+    assert case.phases["gas"].D_vapour == 1.2e-5
+    assert case.phases["liquid"].rho0 == pytest.approx(789.3, rel=5e-3)
+    mat = case.resolved_materials["liquid"]
+    sat = mat.saturation  # what an evaporation plugin reads: p_sat(T), h_v(T) with no data file
+    assert sat is not None and "coolprop Ethanol" in sat.source
+    assert sat.at([298.15])[0][0] == pytest.approx(7.87e3, rel=0.03)
+    assert case.resolved_materials["gas"].sources["D_vapour"] == "case file (phases.gas.D_vapour)"
+
+
+def test_a_property_no_backend_gives_is_a_named_error():
+    # CoolProp (8.1 here) has no viscosity or conductivity model for diethyl ether; the
+    # values set below are test values
+    with pytest.raises(CaseError, match=r"DiethylEther .*no value for kappa, mu .*set phases\.liquid\.kappa, "
+                                        r"phases\.liquid\.mu in the case"):
+        validate_case(evaporating_case("diethyl ether", {"gas": {"D_vapour": 1e-5}}))
+    plan = case_from(evaporating_case("diethyl ether", {"gas": {"D_vapour": 1e-5},
+                                                        "liquid": {"mu": 2.2e-4, "kappa": 0.13}}))
+    assert plan.scene.phases["liquid"]["mu"] == 2.2e-4
+    assert "from case file (phases.liquid.mu)" in format_plan(plan)
+
+
+def test_materials_cli_lists_and_shows_fluids_without_data_files(capsys):
+    from sphkit.cli import main
+    assert main(["materials"]) == 0
+    out = capsys.readouterr().out
+    assert "by name, no data file needed" in out and "n-Dodecane" in out and "HFC-134a" in out
+    assert main(["materials", "show", "ethanol", "--backend", "coolprop"]) == 0
+    out = capsys.readouterr().out
+    assert "Ethanol (liquid) from backend coolprop" in out and "sigma" in out

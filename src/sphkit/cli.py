@@ -79,55 +79,99 @@ def _backends():
     return material_backends(pm), fluids()
 
 
+def _wrapped(names: list[str], indent: int = 10, width: int = 96) -> str:
+    """Names joined by commas, wrapped under an indent (the by-name listings are long)."""
+    import textwrap
+    return textwrap.fill(", ".join(names), width=width, initial_indent=" " * indent,
+                         subsequent_indent=" " * indent)
+
+
+def _list_backends(backends, known) -> int:
+    """What `sphkit materials` prints: each backend, its data-file fluids and those it knows by name."""
+    print(f"data files (materials/): {', '.join(known)}")
+    print("material backends (hook sphkit_material_backends):")
+    for name, (b, source) in sorted(backends.items()):
+        ok, why = b.available()
+        state = "" if ok else f"  [unavailable: {why}]"
+        print(f"  {name:<9} {b.summary}{state}\n      from {source}")
+        if not ok:
+            continue
+        have = [f for f, ff in known.items() if b.has(ff)]
+        print(f"      data-file fluids: {', '.join(have) or 'none'}")
+        by_name = b.known_fluids()
+        if by_name:
+            print(f"      by name, no data file needed ({len(by_name)}):\n{_wrapped(by_name)}")
+    return EXIT_OK
+
+
+def _show_backends(fluid: str, backends, known) -> list[str]:
+    """Backends that have a fluid: by its data file, or by name."""
+    from .materials import _named_in_backends, data_file_name
+    file = data_file_name(fluid)
+    out = []
+    for name, (b, _) in sorted(backends.items()):
+        if not b.available()[0]:
+            continue
+        if file is not None and b.has(_named_in_backends(known[file], backends)):
+            out.append(name)
+        elif file is None and b.file_key and b.by_name(fluid):
+            out.append(name)
+    return out
+
+
 def cmd_materials(args) -> int:
-    from .materials import MaterialError, canonical, resolve_materials, MaterialsSection
+    from .materials import MaterialError, MaterialsSection, close_matches, data_file_name, resolve_materials
     backends, known = _backends()
     if args.action is None:
-        print("material backends (hook sphkit_material_backends):")
-        for name, (b, source) in sorted(backends.items()):
-            ok, why = b.available()
-            have = [f for f, ff in known.items() if b.has(ff)]
-            state = "" if ok else f"  [unavailable: {why}]"
-            print(f"  {name:<9} {b.summary}{state}\n      from {source}\n      fluids: {', '.join(have)}")
-        return EXIT_OK
+        return _list_backends(backends, known)
     if args.action != "show" or not args.fluid:
-        print("sphkit: usage: sphkit materials [show FLUID [--backend B ...] [--plot FILE.png]]",
+        print("sphkit: usage: sphkit materials [show FLUID [--backend B ...] [--state S] [--plot FILE.png]]",
               file=sys.stderr)
         return EXIT_BAD_INPUT
-    try:
-        fluid = canonical(args.fluid)
-    except MaterialError as exc:
-        print(f"sphkit: {exc}", file=sys.stderr)
+    fluid = data_file_name(args.fluid) or args.fluid
+    chosen = args.backend or _show_backends(args.fluid, backends, known)
+    if not chosen:
+        close = ", ".join(close_matches(args.fluid, backends)) or "none"
+        print(f"sphkit: unknown fluid {args.fluid!r}: no data file and no backend knows the name; "
+              f"close matches: {close}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    chosen = args.backend or [n for n, (b, _) in sorted(backends.items())
-                              if b.has(known[fluid]) and b.available()[0]]
     curves = {}
     for name in chosen:
-        section = MaterialsSection.model_validate({"phase": {"fluid": fluid, "backend": name},
-                                                   "saturation_range": tuple(args.range)})
+        phase = {"fluid": fluid, "backend": name}
+        if args.state:
+            phase["state"] = args.state
+        section = MaterialsSection.model_validate({"phase": phase, "saturation_range": tuple(args.range)})
         try:
             mat = resolve_materials(section, backends)["phase"]
         except MaterialError as exc:
             print(f"sphkit: {str(exc).replace('materials.phase.', '')}", file=sys.stderr)
             return EXIT_BAD_INPUT
-        print(f"{fluid} ({mat.state}) from backend {name}:")
-        for key, value in mat.properties.items():
-            print(f"  {key:<6} = {value:<12.6g} {mat.sources[key]}")
-        for other, (value, src) in mat.vapour_diffusivity.items():
-            print(f"  D_vapour[{other}] = {value:g} m^2/s  {src}")
+        _print_material(mat, name)
         if mat.saturation is not None:
-            sat = mat.saturation
-            T = np.linspace(max(sat.T0, 280.0), min(sat.T_max, 380.0), 6)
-            p, h = sat.at(T)
-            print("  saturation curve:  T [K]   p_sat [Pa]   h_v [J/kg]")
-            for t, pp, hh in zip(T, p, h):
-                print(f"                   {t:7.2f}  {pp:11.5g}  {hh:11.5g}")
-            curves[name] = sat
+            curves[name] = mat.saturation
     if args.plot and curves:
         from .output.pictures import saturation_plot
-        saturation_plot(Path(args.plot), fluid, curves)
+        saturation_plot(Path(args.plot), mat.fluid, curves)
         print(f"wrote {args.plot}")
     return EXIT_OK
+
+
+def _print_material(mat, backend: str) -> None:
+    """One resolved fluid: constants with sources, what is missing, a few saturation points."""
+    print(f"{mat.fluid} ({mat.state}) from backend {backend}:")
+    for key, value in mat.properties.items():
+        print(f"  {key:<6} = {value:<12.6g} {mat.sources[key]}")
+    for key, why in mat.missing.items():
+        print(f"  {key:<6}   missing: {why} (set phases.<phase>.{key} in a case)")
+    for other, (value, src) in mat.vapour_diffusivity.items():
+        print(f"  D_vapour[{other}] = {value:g} m^2/s  {src}")
+    if mat.saturation is not None:
+        sat = mat.saturation
+        T = np.linspace(max(sat.T0, 280.0), min(sat.T_max, 380.0), 6)
+        p, h = sat.at(T)
+        print("  saturation curve:  T [K]   p_sat [Pa]   h_v [J/kg]")
+        for t, pp, hh in zip(T, p, h):
+            print(f"                   {t:7.2f}  {pp:11.5g}  {hh:11.5g}")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -150,8 +194,10 @@ def build_parser() -> argparse.ArgumentParser:
     sub.add_parser("plugins", help="list the physics found and where from").set_defaults(func=cmd_plugins)
     m = sub.add_parser("materials", help="list material backends, or show a fluid")
     m.add_argument("action", nargs="?", choices=["show"], help="show FLUID")
-    m.add_argument("fluid", nargs="?", help="fluid name or alias")
+    m.add_argument("fluid", nargs="?", help="fluid name or alias: a data file's, or one a backend knows")
     m.add_argument("--backend", action="append", help="backend(s) to show (default: all that have it)")
+    m.add_argument("--state", choices=["liquid", "gas"],
+                   help="state of a fluid without a data file (default: liquid if T_ref < T_sat(p_ref))")
     m.add_argument("--plot", help="PNG file: p_sat(T) of the chosen backends on one figure")
     m.add_argument("--range", nargs=2, type=float, default=[250.0, 450.0], metavar=("T_LO", "T_HI"),
                    help="saturation table range [K]")
