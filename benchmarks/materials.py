@@ -73,6 +73,17 @@ def _time(fn, T, out, args):
     return time.perf_counter() - t0
 
 
+HAND_WRITTEN = "<!-- hand-written from here on"
+
+
+def hand_written() -> str:
+    """The guide part of docs/materials.md, which this script keeps as it is."""
+    path = DOCS / "materials.md"
+    text = path.read_text() if path.exists() else ""
+    at = text.find(HAND_WRITTEN)
+    return text[at:] if at >= 0 else ""
+
+
 def main():
     c = curves()
     lines = ["# Materials", "",
@@ -127,7 +138,7 @@ def main():
     fig.savefig(DOCS / "materials_lookup_cost.png")
     plt.close(fig)
     lines += ["", "![lookup cost](materials_lookup_cost.png)", ""]
-    (DOCS / "materials.md").write_text("\n".join(lines) + "\n")
+    (DOCS / "materials.md").write_text("\n".join(lines) + "\n" + hand_written())
     print("\n".join(lines))
 
 
