@@ -5,6 +5,10 @@
   fields before every rate evaluation and after every step: the far field of an evaporating
   drop at Y = Y_L, the open end of a Stefan tube at Y_H. Particles flow through the region;
   whichever particle is inside holds the value, so the held surface does not move with the flow.
+* ``hold_density``: the region also keeps its phase's reference density rho_0 (so its pressure
+  p_r) by removing the mass that the flow brings in, after every step: an outlet at ambient
+  pressure that needs no open side (a periodic box around an evaporating drop, a closed Stefan
+  tube), and takes the vapour's mass out of the domain as the far field would.
 * ``outflow``: fluid particles that leave the domain across a non-periodic side are removed
   (the Stefan flow and an evaporating drop's vapour push gas out of the domain). The mass they
   carry is counted, so mass accounting stays exact: summary metric ``outflow_mass``.
@@ -22,6 +26,8 @@ class OpenBoundaryConfig(PluginConfig):
     where: str | None = F(None, description="region that holds the values of `hold` (expression in x, y, z "
                                             "and the parameters, e.g. 'x**2 + y**2 > r_L**2')")
     hold: dict[str, float] = F(default_factory=dict, description="field -> value held in the region")
+    hold_density: bool = F(False, description="the region keeps rho = rho_0 of its phase by removing the mass "
+                                               "that flows in (an outlet at the background pressure)")
     outflow: bool = F(True, description="remove fluid particles that leave the domain across a non-periodic side")
 
 
@@ -36,9 +42,9 @@ class OpenBoundary(Physics):
 
     def setup(self, sim):
         c = self.config
-        if c.hold and not c.where:
+        if (c.hold or c.hold_density) and not c.where:
             raise ValueError("physics.open_boundary.where: give the region that holds "
-                             f"{', '.join(c.hold)} (an expression in x, y, z)")
+                             f"{', '.join(c.hold) or 'the density'} (an expression in x, y, z)")
         for name in c.hold:
             if name in ("x", "u", "m", "rho", "phase", "mobile", "id"):
                 raise ValueError(f"physics.open_boundary.hold.{name}: a core field cannot be held; "
@@ -51,15 +57,29 @@ class OpenBoundary(Physics):
         self.removed_mass = 0.0
         self._hold(sim)
 
-    def _hold(self, sim) -> None:
-        c = self.config
-        if not c.hold:
-            return
+    def _region(self, sim) -> np.ndarray:
         P = sim.particles
-        fluid = P["mobile"] == 1
-        inside = fluid & (evaluate(c.where, P["x"], self.params, "physics.open_boundary.where") != 0)
-        for name, value in c.hold.items():
-            P[name][inside] = value
+        return (P["mobile"] == 1) & (evaluate(self.config.where, P["x"], self.params,
+                                              "physics.open_boundary.where") != 0)
+
+    def _hold(self, sim) -> None:
+        if self.config.hold:
+            P = sim.particles
+            inside = self._region(sim)
+            for name, value in self.config.hold.items():
+                P[name][inside] = value
+
+    def _sink(self, sim) -> None:
+        """Mass above rho_0 V leaves: m -> m rho_0 / rho, rho -> rho_0 (only where rho > rho_0)."""
+        P = sim.particles
+        inside = self._region(sim)
+        rho0 = sim.phases["rho0"][P["phase"]]
+        over = inside & (P["rho"] > rho0)
+        if over.any():
+            m_new = P["m"][over] * rho0[over] / P["rho"][over]
+            self.removed_mass += float((P["m"][over] - m_new).sum())
+            P["m"][over] = m_new
+            P["rho"][over] = rho0[over]
 
     def prepare(self, sim):
         self._hold(sim)
@@ -76,6 +96,8 @@ class OpenBoundary(Physics):
                 self.removed += int(out.sum())
                 self.removed_mass += float(P["m"][out].sum())
                 sim.resize(~out)
+        if self.config.hold_density:
+            self._sink(sim)
         self._hold(sim)
 
     def diagnostics(self, sim):
