@@ -113,11 +113,15 @@ class Body(Strict):
 
 def _phase_model(offers: dict[str, Offer]) -> type[BaseModel]:
     """The phases.<name> model: rho0 plus every property that an installed plugin declares."""
-    extra: dict[str, Any] = {}
+    specs: dict[str, tuple] = {}  # a property several plugins declare: the first spec, all users
     for offer in offers.values():
         for prop, spec in offer.cls.phase_properties.items():
-            extra[prop] = (float | None, Field(spec.default, ge=spec.ge,
-                                               description=f"{spec.doc} (used by {offer.cls.name})"))
+            first, users = specs.get(prop, (spec, []))
+            specs[prop] = (first, users + [offer.cls.name])
+    extra: dict[str, Any] = {
+        prop: (float | None, Field(spec.default, ge=spec.ge,
+                                   description=f"{spec.doc} (used by {', '.join(users)})"))
+        for prop, (spec, users) in specs.items()}
     return create_model("Phase", __base__=Strict,
                         rho0=(PositiveFloat, Field(description="reference density [kg/m^3]")),
                         **extra)
