@@ -5,7 +5,13 @@
 # The air starts at Y_H, so the flux falls to it from above (to 5e-5 of it by t = H^2/D = 0.2 s).
 # 1D with flow: the vapour's mass enters the air's continuity and the Stefan flow (1.7e-4 m/s)
 # carries the air up and out; isothermal (latent heat off: the reference holds the liquid at T).
-# Water and air from the seed's table; the CoolProp backend: --set materials.backend=coolprop.
+# The air starts from Y = Y_s0 (1 - x/H)^2 (saturated at the water, so the flux starts at twice
+# its steady value, not at infinity). Water and air from the seed's table (Y_s = 0.01652 at
+# 20 C by Clausius-Clapeyron); CoolProp (Y_s = 0.01449):
+#   --set materials.backend=coolprop --set parameters.Y_s0=0.01449
+# The tube is closed by walls; p_r = 1 Pa (with p_r = 0 the light gas column separates from the
+# water and the flux falls 17x); the open end is the reservoir x > H (physics.open_boundary:
+# Y held at 0 on its surface, and rho at rho_0 by removing the vapour's mass that arrives).
 name: stefan
 description: Stefan tube, water evaporating into air (1D, isothermal), steady flux against the seed's formula
 dimension: 1

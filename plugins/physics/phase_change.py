@@ -22,6 +22,8 @@ from __future__ import annotations
 
 import numpy as np
 from numba import njit
+from typing import Literal
+
 from pydantic import Field as F
 
 from sphkit.api import Field, PairTerm, PhaseProperty, Physics, PluginConfig, hookimpl
@@ -42,6 +44,10 @@ class PhaseChangeConfig(PluginConfig):
                                     "or auto: the backend's where the case has materials:, else the law")
     p_ambient: float | None = F(None, gt=0.0, description="ambient pressure p_ag of X_s = p_s / p_ag [Pa]; "
                                                           "default materials.p_ref or 101325")
+    interface_value: Literal["mirrored", "held"] = F(
+        "mirrored", description="the Y liquid particles present to the gas: held, Y_s on their centres (the "
+                                "interface then sits dx/2 too deep); mirrored, 2 Y_s - (gas-side average), "
+                                "which puts Y_s on the interface (the heat plugin's wall rule)")
     y_cap: float = F(0.999, gt=0.5, lt=1.0, description="Y_g is capped here in the 1/(1 - Y_g) "
                                                         "factor (Y_s -> 1 at the boiling point)")
     mass_cfl: float = F(0.1, gt=0.0, le=0.5, description="largest fraction of its mass a particle "
@@ -71,11 +77,29 @@ def evaporation_roles(scene) -> tuple[str | None, list[str], str]:
 
 
 @njit(inline="always")
-def saturated_liquid(a, phase, T, Y, role, T0, inv_dT, p_sat, h_vap, p_amb, M_v, M_g):
-    """Liquid particles carry the saturated vapour mass fraction at their temperature."""
+def saturated_liquid(a, phase, T, Y_s, role, T0, inv_dT, p_sat, h_vap, p_amb, M_v, M_g):
+    """Liquid particles: the saturated vapour mass fraction at their temperature."""
     if role[phase[a]] == 1:
         p, _ = interpolate(T0, inv_dT, p_sat, h_vap, T[a])
-        Y[a] = vapour_mass_fraction(p, p_amb, M_v, M_g)
+        Y_s[a] = vapour_mass_fraction(p, p_amb, M_v, M_g)
+
+
+@njit(inline="always")
+def gas_side_average(a, b, w, phase, Y, role):
+    if role[phase[a]] == 1 and role[phase[b]] == 2:
+        return w, w * Y[b]
+    return 0.0, 0.0
+
+
+@njit(inline="always")
+def interface_value(a, acc, phase, Y, Y_s, role, mirrored):
+    """The Y a liquid particle presents to the gas: Y_s, or mirrored 2 Y_s - (gas-side Shepard
+    average), which puts Y_s on the interface rather than on the liquid particles' centres."""
+    if role[phase[a]] == 1:
+        if mirrored and acc[0] > 0.0:
+            Y[a] = min(max(2.0 * Y_s[a] - acc[1] / acc[0], 0.0), 1.0)
+        else:
+            Y[a] = Y_s[a]
 
 
 @njit(inline="always")
@@ -131,6 +155,7 @@ class PhaseChange(Physics):
     def fields(self, scene):
         return [Field("m", integrated=True, doc="mass [kg] (changes by vaporization)"),
                 Field("Y", integrated=True, doc="vapour mass fraction [-]"),
+                Field("Y_s", doc="saturated vapour mass fraction at the particle's temperature (liquid) [-]"),
                 Field("T", integrated=self.config.latent_heat, doc="temperature [K]")]
 
     def saturation_table(self, case, scene, liquid: str) -> SaturationTable:
@@ -206,8 +231,10 @@ class PhaseChange(Physics):
         return float(np.sum(P["m"][gas] * P["Y"][gas]))
 
     def pair_terms(self, scene):
-        set_y = PairTerm("saturated_liquid", "fluid", finish=saturated_liquid, writes=("Y",), hook="prepare",
-                         args=("role", "T0", "inv_dT", "p_sat", "h_vap", "p_amb", "M_v", "M_g"))
+        set_ys = PairTerm("saturated_liquid", "fluid", finish=saturated_liquid, writes=("Y_s",), hook="prepare",
+                          args=("role", "T0", "inv_dT", "p_sat", "h_vap", "p_amb", "M_v", "M_g"))
+        set_y = PairTerm("interface_value", "other-phase", pair=gas_side_average, sums=2, finish=interface_value,
+                         writes=("Y",), hook="prepare", args=("role", "mirrored"))
         if self.config.latent_heat:
             transfer = PairTerm("vaporization", "other-phase", pair=vaporization_latent,
                                 into=("rate:m", "rate:rho", "rate:T"),
@@ -215,18 +242,18 @@ class PhaseChange(Physics):
         else:
             transfer = PairTerm("vaporization", "other-phase", pair=vaporization, into=("rate:m", "rate:rho"),
                                 args=("role", "D_v", "y_cap", "eta2"))
-        return [set_y, transfer]
+        return [set_ys, set_y, transfer]
 
     def pair_args(self, sim):
         t = self.table
         return {"role": self.role, "T0": t.T0, "inv_dT": t.inv_dT, "p_sat": t.p_sat, "h_vap": t.h_v,
                 "p_amb": self.p_amb, "M_v": self.M_v, "M_g": self.M_g, "D_v": self.D_v,
-                "y_cap": self.config.y_cap, "eta2": self.config.eta * sim.h ** 2, "cp": self.cp}
+                "y_cap": self.config.y_cap, "mirrored": self.config.interface_value == "mirrored", "eta2": self.config.eta * sim.h ** 2, "cp": self.cp}
 
     def rates(self, sim):
         P = sim.particles
         liquid = self._liquid(P)
-        if np.isnan(P["Y"][liquid]).any():
+        if np.isnan(P["Y_s"][liquid]).any():
             T = P["T"][liquid]
             raise FloatingPointError(f"phase_change: a liquid temperature ({T.min():.1f}..{T.max():.1f} K) left "
                                      f"the saturation table {self.table.T0:g}..{self.table.T_max:g} K; "

@@ -9,10 +9,15 @@ particle or step decides it). H runs from the liquid surface (midway between the
 and the first gas particle, measured) to the tube's mouth `mouth`, where the gas is held at
 Y_H (physics.open_boundary). Y_s and Y_H are the mean Y of the liquid's particles and of the
 gas particles above the mouth.
-The approach to steady state is compared with the diffusion transient of a tube started at
-Y = Y_H, mdot''(t) = mdot''_ss [1 + 2 sum_n exp(-n^2 pi^2 D t / H^2)].
+The approach to steady state is compared with the diffusion transient (no Stefan flow) of the
+tube's start: from Y = Y_s (1 - x/H)^2 (`initial: parabolic`, the case's: saturated at the
+interface, so the flux starts finite at twice its steady value),
+mdot''(t) = mdot''_ss [1 + sum_{n odd} 8/(n pi)^2 exp(-n^2 pi^2 D t / H^2)]; from Y = Y_H
+(`uniform`), mdot''_ss [1 + 2 sum_n exp(-n^2 pi^2 D t / H^2)] (infinite at t = 0).
 """
 from __future__ import annotations
+
+from typing import Literal
 
 import numpy as np
 from pydantic import Field as F
@@ -25,15 +30,21 @@ class StefanFluxConfig(PluginConfig):
     gas: str = F("gas", description="the gas in the tube (has D_vapour)")
     mouth: float = F(description="position of the tube's open end along the axis, above which Y = Y_H is held [m]")
     axis: int = F(0, ge=0, le=2, description="the tube's axis")
+    initial: Literal["parabolic", "uniform"] = F("parabolic", description="the gas's start (for the transient "
+                                                  "curve): Y_s (1 - x/H)^2 or Y_H")
     window: float = F(0.1, gt=0.0, le=0.5, description="fraction of the run at its end over which the flux is averaged")
     tolerance: float = F(0.02, gt=0.0, description="goal for the relative flux error")
 
 
-def transient_factor(t: np.ndarray, D: float, H: float, terms: int = 50) -> np.ndarray:
-    """1 + 2 sum exp(-n^2 pi^2 D t / H^2): the flux of a tube started at Y_H over its steady value."""
+def transient_factor(t: np.ndarray, D: float, H: float, initial: str, terms: int = 200) -> np.ndarray:
+    """The diffusion flux of the tube over its steady value, from the start `initial`."""
     n = np.arange(1, terms + 1)[:, None]
     t = np.maximum(np.asarray(t, float), 1e-300)
-    return 1.0 + 2.0 * np.exp(-(n * np.pi) ** 2 * D * t[None, :] / H ** 2).sum(axis=0)
+    decay = np.exp(-(n * np.pi) ** 2 * D * t[None, :] / H ** 2)
+    if initial == "uniform":
+        return 1.0 + 2.0 * decay.sum(axis=0)
+    odd = (n % 2 == 1)
+    return 1.0 + (odd * 8.0 / (n * np.pi) ** 2 * decay).sum(axis=0)
 
 
 class StefanFlux(Physics):
@@ -87,15 +98,15 @@ class StefanFlux(Physics):
         x = P["x"][:, c.axis]
         tube = (P["phase"] == self.k["gas"]) & (P["mobile"] == 1) & (x < c.mouth)
         rho_g = float(np.mean(P["rho"][tube]))  # the gas's density in the tube (it rises in a closed tube)
-        Y_s, Y_H = self._mean(sim, "liquid", "Y"), self._mean(sim, "held", "Y")
+        Y_s, Y_H = self._mean(sim, "liquid", "Y_s"), self._mean(sim, "held", "Y")
         return rho_g * self.D / H * np.log((1.0 - Y_H) / (1.0 - Y_s))
 
     def series(self):
         t, M, bottom, top = np.array(self.samples).T
         flux = -np.gradient(M, t) / self.area if t.size > 2 else np.zeros_like(t)
         return {"t": t, "flux": flux, "steady_flux": np.full_like(t, self._ref),
-                "diffusion_transient": self._ref * transient_factor(t, self.D, float(np.mean(top - bottom))),
-                "H": top - bottom}
+                "diffusion_transient": self._ref * transient_factor(t, self.D, float(np.mean(top - bottom)),
+                                                                     self.config.initial)}
 
     def diagnostics(self, sim):
         t, M, bottom, top = np.array(self.samples).T
@@ -110,7 +121,7 @@ class StefanFlux(Physics):
             "stefan_flux": {"value": flux, "reference": ref, "error": err, "tolerance": self.config.tolerance},
             "tube_height": {"value": H, "reference": float(top[0] - bottom[0]),
                             "error": abs(H - (top[0] - bottom[0])) / (top[0] - bottom[0]), "tolerance": None},
-            "Y_s": {"value": self._mean(sim, "liquid", "Y"), "reference": None, "error": None, "tolerance": None},
+            "Y_s": {"value": self._mean(sim, "liquid", "Y_s"), "reference": None, "error": None, "tolerance": None},
         }
 
 
