@@ -24,13 +24,12 @@ phases:
   gas: {sound_speed: 1.0, p_background: 1.0}
 bodies:
   - {name: bottom, shape: box, role: wall, lo: [-9.0e-4], hi: [-5.0e-4]}
-  - {name: top, shape: box, role: wall, lo: [3.0e-3], hi: [3.4e-3]}
   - {name: water, shape: box, lo: [-5.0e-4], hi: [0.0], phase: liquid, temperature: 293.15}
   - {name: air, shape: box, lo: [0.0], hi: [3.0e-3], phase: gas, temperature: 293.15,
      fields: {Y: "Y_s0 * maximum(1 - x / H, 0)**2"}}
 physics:
   phase_change: {latent_heat: false}
-  open_boundary: {where: "x > H", hold: {Y: 0.0}, hold_density: true}
+  open_boundary: {where: "x > H", hold: {Y: 0.0}, outlet: true}
   surface_tension: {enabled: false}
   momentum: {interface_repulsion: 0.0}
 analysis:

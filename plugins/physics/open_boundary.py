@@ -8,10 +8,12 @@
   ``mirrored`` (default): a held particle carries 2 value - (Shepard average of the free
   particles around it), so the value holds on the region's surface, not on its first particles'
   centres (a dx/2 offset: measured in the Stefan tube, 0.8 % of the flux at 80 per H).
-* ``hold_density``: the region also keeps its phase's reference density rho_0 (so its pressure
-  p_r) by exchanging mass with the far field after every step (removing what the flow brings
-  in, restoring what it takes out): an outlet at ambient pressure that needs no open side (a
-  periodic box around an evaporating drop, a closed Stefan tube); the net mass removed is counted.
+* ``outlet``: the region is a pressure outlet (a buffer): after every step its particles carry
+  their phase's rho_0 (so the background pressure p_r: the ambient the flow leaves into) and
+  the velocity of the free fluid next to them (its Shepard average: zero gradient), and they
+  leave the domain through its sides. Without it a gas at p_r > 0 drains through an open side
+  at once, and at p_r = 0 it separates from a liquid (both measured); mass scaled to rho_0 in
+  place instead pumps (a one-way sink) or crowds particles until they blow up (two-way).
 * ``outflow``: fluid particles that leave the domain across a non-periodic side are removed
   (the Stefan flow and an evaporating drop's vapour push gas out of the domain). The mass they
   carry is counted, so mass accounting stays exact: summary metric ``outflow_mass``.
@@ -31,8 +33,8 @@ class OpenBoundaryConfig(PluginConfig):
     hold: dict[str, float] = F(default_factory=dict, description="field -> value held in the region")
     mirrored: bool = F(True, description="held values on the region's surface: a held particle carries 2 value - "
                                          "(average of the free neighbours), as the heat plugin's walls do")
-    hold_density: bool = F(False, description="the region keeps rho = rho_0 of its phase by exchanging mass "
-                                               "with the far field (an outlet at the background pressure)")
+    outlet: bool = F(False, description="the region is a pressure outlet: rho = rho_0 (p = p_r) and the velocity "
+                                         "of the fluid next to it; its particles leave through the domain's sides")
     outflow: bool = F(True, description="remove fluid particles that leave the domain across a non-periodic side")
 
 
@@ -43,6 +45,17 @@ def free_neighbour_weights(sim, inside: np.ndarray):
     cols = nb.idx[: rows.size]
     w = nb.w[: rows.size]
     keep = inside[rows] & ~inside[cols] & (P["mobile"][cols] == 1)
+    rows, cols, w = rows[keep], cols[keep], w[keep]
+    return rows, cols, w, np.bincount(rows, weights=w, minlength=P.n)
+
+
+def fluid_neighbour_weights(sim, inside: np.ndarray):
+    """Pairs (region particle a, any fluid b) of the pair list with their W, and sum_b W."""
+    P, nb = sim.particles, sim.nbrs
+    rows = np.repeat(np.arange(P.n), np.diff(nb.offsets[: P.n + 1]))
+    cols = nb.idx[: rows.size]
+    w = nb.w[: rows.size]
+    keep = inside[rows] & (P["mobile"][cols] == 1)
     rows, cols, w = rows[keep], cols[keep], w[keep]
     return rows, cols, w, np.bincount(rows, weights=w, minlength=P.n)
 
@@ -58,7 +71,7 @@ class OpenBoundary(Physics):
 
     def setup(self, sim):
         c = self.config
-        if (c.hold or c.hold_density) and not c.where:
+        if (c.hold or c.outlet) and not c.where:
             raise ValueError("physics.open_boundary.where: give the region that holds "
                              f"{', '.join(c.hold) or 'the density'} (an expression in x, y, z)")
         for name in c.hold:
@@ -71,6 +84,7 @@ class OpenBoundary(Physics):
         self.params = dict(sim.case.parameters)
         self.removed = 0
         self.removed_mass = 0.0
+        self.sweeps = 64  # Jacobi sweeps of the buffer velocity: each reaches 2h deeper
         self._hold(sim)
 
     def _region(self, sim) -> np.ndarray:
@@ -92,26 +106,49 @@ class OpenBoundary(Physics):
                 near = inside & (acc0 > 0)
                 P[name][near] = 2.0 * value - acc1[near] / acc0[near]
 
-    def _sink(self, sim) -> None:
-        """The region exchanges mass with the far field so that rho = rho_0: m -> m rho_0 / rho.
-        Both ways: a one-way sink pumps (it takes mass from every compression of an acoustic
-        oscillation and gives none back: measured in the Stefan tube, a drift 6x the Stefan
-        velocity and a 2 % low flux)."""
+    def _outlet(self, sim) -> None:
+        """Buffer particles: rho_0 of their phase, and the velocity of the free fluid carried
+        into the buffer (zero gradient): Jacobi sweeps of the Shepard average over their fluid
+        neighbours, starting from the free fluid alone, so the acceleration that the domain's
+        edge gives the outer buffer (no neighbours beyond it) never enters (measured: averaging
+        the integrated buffer velocities drained a gas at rest through the sides)."""
         P = sim.particles
         inside = self._region(sim)
-        rho0 = sim.phases["rho0"][P["phase"]]
-        over = inside & (P["rho"] > rho0)
-        if over.any():
-            m_new = P["m"][over] * rho0[over] / P["rho"][over]
-            self.removed_mass += float((P["m"][over] - m_new).sum())
-            P["m"][over] = m_new
-            P["rho"][over] = rho0[over]
+        if not inside.any():
+            return
+        P["rho"][inside] = sim.phases["rho0"][P["phase"][inside]]
+        rows, cols, w, _ = fluid_neighbour_weights(sim, inside)
+        u = P["u"].copy()
+        known = ~inside  # free fluid; buffer particles join as the sweeps reach them
+        for _ in range(self.sweeps):
+            seen = known[cols]
+            wsum = np.bincount(rows, weights=w * seen, minlength=P.n)
+            reach = inside & ~known & (wsum > 0)
+            if not reach.any():
+                break
+            for d in range(sim.dim):
+                acc = np.bincount(rows, weights=w * seen * u[cols, d], minlength=P.n)
+                u[reach, d] = acc[reach] / wsum[reach]
+            known |= reach
+        P["u"][inside] = np.where(known[inside, None], u[inside], 0.0)
+
+    def rates(self, sim):
+        """Buffer particles move kinematically: no acceleration, no density change (the outlet
+        sets u and rho after each step); without this the domain's edge accelerates the outer
+        buffer out within each step (1e6 m/s^2 at p_r = 10 Pa) and the buffer drains."""
+        if self.config.outlet:
+            P = sim.particles
+            inside = self._region(sim)
+            P.rate("u")[inside] = 0.0
+            P.rate("rho")[inside] = 0.0
 
     def prepare(self, sim):
         self._hold(sim, mirrored=self.config.mirrored)
 
     def after_step(self, sim):
         P = sim.particles
+        if self.config.outlet:  # before any removal: the pair list is the step's
+            self._outlet(sim)
         if self.config.outflow and self.open_axes:
             x = P["x"]
             out = np.zeros(P.n, bool)
@@ -122,8 +159,6 @@ class OpenBoundary(Physics):
                 self.removed += int(out.sum())
                 self.removed_mass += float(P["m"][out].sum())
                 sim.resize(~out)
-        if self.config.hold_density:
-            self._sink(sim)
         self._hold(sim)
 
     def diagnostics(self, sim):
