@@ -179,14 +179,19 @@ def test_isothermal_single_phase_does_not_split_or_merge(case_raw):
         plan = case_from(case_raw(name))
         assert "split_merge" not in {p.name for p in plan.physics}
         reason = next(d.reason for d in plan.decisions if d.name == "split_merge")
-        assert reason.startswith("no evaporating liquid")
+        assert reason.startswith("particle masses do not change")
 
 
 def test_evaporating_pair_turns_it_on(case_raw):
-    """iso-octane (h_v from the material) in air (D_vapour): on, and `sphkit check` says why."""
-    plan = case_from(case_raw("drop_in_gas_rest.yaml"))
+    """iso-octane (h_v from the material) in air (D_vapour): off while no body has a temperature
+    (nothing evaporates), on with one, and `sphkit check` says why."""
+    raw = case_raw("drop_in_gas_rest.yaml")
+    assert "split_merge" not in {p.name for p in case_from(raw).physics}
+    for body in raw["bodies"]:
+        body["temperature"] = 293.15
+    plan = case_from(raw)
     assert "split_merge" in {p.name for p in plan.physics}
-    assert "evaporating liquid: liquid (h_v > 0) next to gas (D_vapour > 0)" in format_plan(plan)
+    assert "phase change moves mass (liquid evaporates into gas)" in format_plan(plan)
 
 
 def test_gamma_min_must_be_below_half_gamma_max():

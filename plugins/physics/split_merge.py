@@ -276,16 +276,12 @@ class SplitMerge(Physics):
         key = "physics.split_merge"
         if key in scene.sections:
             return True, f"requested in the case ({key})"
-        fluid = scene.fluid_phases
-        liquids = [p for p in fluid if (scene.phases[p].get("h_v") or 0.0) > 0]
-        gases = [p for p in fluid if (scene.phases[p].get("D_vapour") or 0.0) > 0]
-        for liq in liquids:
-            for gas in gases:
-                if gas != liq:
-                    return True, (f"evaporating liquid: {liq} (h_v > 0) next to {gas} (D_vapour > 0); "
-                                  f"phase change moves mass, particles split above {config.gamma_max:g} m_r "
-                                  f"and merge below {config.gamma_min:g} m_r")
-        return False, "no evaporating liquid (a fluid phase with h_v > 0 next to one with D_vapour > 0)"
+        from sphkit_plugins.physics.phase_change import evaporation_roles
+        liquid, gases, why = evaporation_roles(scene)  # the same rule as the phase change's
+        if liquid is not None:
+            return True, (f"phase change moves mass ({why}): particles split above {config.gamma_max:g} m_r "
+                          f"and merge below {config.gamma_min:g} m_r")
+        return False, f"particle masses do not change ({why})"
 
     def setup(self, sim):
         P = sim.particles
