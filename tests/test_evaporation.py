@@ -51,14 +51,17 @@ def test_stefan_mass_is_bookkept_to_round_off(stefan, case_raw):
 
 def test_stefan_probe_tells_the_interface_offset(tmp_path):
     """Liquid particles that hold Y_s on their centres put the interface dx/2 too deep: the probe
-    sees it (measured 2.0 %, against 0.64 % with the mirrored value)."""
-    held = run_case_file("stefan.yaml", tmp_path / "held", "physics.phase_change.interface_value=held")
-    assert held.metrics["stefan_flux"]["error"] > 0.015
+    sees it (20 per H: measured 4.4 %, against 1.1 % with the mirrored value)."""
+    held = run_case_file("stefan.yaml", tmp_path / "held", "resolution.nx=35",
+                         "physics.phase_change.interface_value=held")
+    assert held.metrics["stefan_flux"]["error"] > 0.03
 
 
 def test_stefan_with_coolprop_water(tmp_path):
-    res = run_case_file("stefan.yaml", tmp_path / "cp", "materials.backend=coolprop", "parameters.Y_s0=0.01449")
-    assert res.metrics["stefan_flux"]["error"] < 0.01    # measured 0.44 % (with hold_density), see docs
+    """20 per H: measured 0.87 % (0.43 / 0.26 % at 40 / 80: benchmarks/evaporation.py)."""
+    res = run_case_file("stefan.yaml", tmp_path / "cp", "resolution.nx=35", "materials.backend=coolprop",
+                        "parameters.Y_s0=0.01449")
+    assert res.metrics["stefan_flux"]["error"] < 0.015
     assert res.metrics["Y_s"]["value"] == pytest.approx(0.01449, rel=5e-3)
 
 
@@ -69,7 +72,8 @@ def test_ethanol_evaporates_on_coolprop_without_a_data_file(case_raw, tmp_path):
                         "gas": {"fluid": "air", "backend": "coolprop"}}
     raw["phases"]["gas"]["D_vapour"] = 1.2e-5  # ethanol in air at 20 C (Lugg 1968: 1.19e-5 m^2/s)
     raw["parameters"]["Y_s0"] = 0.0892
-    raw["time"]["t_end"] = 0.33                # H^2 / D
+    raw["time"]["t_end"] = 0.25                # 0.75 H^2 / D: the transient is below 0.1 %
+    raw["resolution"]["nx"] = 35
     raw["output"]["pictures"] = 0
     res = run_raw(raw, tmp_path / "ethanol")
     mats = res.sim.case.resolved_materials
@@ -77,7 +81,9 @@ def test_ethanol_evaporates_on_coolprop_without_a_data_file(case_raw, tmp_path):
     expected = vapour_mass_fraction(p_sat[0], 101325.0, mats["liquid"].properties["M"], mats["gas"].properties["M"])
     assert res.metrics["Y_s"]["value"] == pytest.approx(expected, rel=1e-6)
     assert 0.085 < expected < 0.095             # p_sat(20 C) = 5.8 kPa
-    assert res.metrics["stefan_flux"]["error"] < 0.04  # measured 2.9 % (5.7 / 2.9 / 1.3 % at 20/40/80 per H)
+    # 20 per H; measured 5.1 / 2.9 / 1.3 % at 20 / 40 / 80 per H (first order: B = 0.093, a
+    # Stefan flow 6x water's)
+    assert res.metrics["stefan_flux"]["error"] < 0.08
 
 
 def evaporating_pair_1d(T: float, latent: bool, n: int = 60) -> dict:
