@@ -56,12 +56,13 @@ def ethanol_case() -> Path:
 
 
 def run(case: str, out: Path, sets: tuple[str, ...], reuse: bool) -> dict:
+    """One run (or, with reuse, its earlier summary; a run never made reads as missing)."""
     summary = out / "summary.json"
     if "CASE=stefan_ethanol" in sets:
         path, sets = ethanol_case(), tuple(s for s in sets if not s.startswith("CASE="))
     else:
         path = ROOT / "cases" / case
-    if not (reuse and summary.exists()):
+    if not reuse:
         cmd = [sys.executable, "-m", "sphkit.cli", "run", str(path), "--out", str(out),
                "--overwrite", "--quiet", "--set", "output.pictures=0"]
         for s in sets:
@@ -84,7 +85,7 @@ def stefan_section(reuse: bool) -> tuple[list[str], dict]:
         for n, per, sets in levels:
             key = label.split(",")[0] + "_" + label.split(",")[1].strip().split()[0].lower() + f"_nx{n}"
             s = run("stefan.yaml", WORK / key, sets + (f"resolution.nx={n}",), reuse)
-            m = s["metrics"]
+            m = s.get("metrics", {})
             if "stefan_flux" not in m:
                 lines.append(f"| {label} | {per:.0f} | | {s['status']} {s.get('message', '')[:80]} | | | | | |")
                 continue
@@ -108,7 +109,7 @@ def static_section(reuse: bool) -> tuple[list[str], dict]:
     curves = {}
     for n, per in STATIC:
         s = run("static_drop.yaml", WORK / f"static_nx{n}", (f"resolution.nx={n}",), reuse)
-        m = s["metrics"]
+        m = s.get("metrics", {})
         r2 = m.get("r2_error", {})
         tu = m.get("t_until_error", {})
         lines.append(f"| {per:.0f} | {s['status']} | {100 * r2.get('error', float('nan')):.1f} % | "
@@ -150,7 +151,7 @@ def drop_section(reuse: bool) -> list[str]:
     lines = ["## Evaporating drop in hot gas (`cases/evaporating_drop.yaml`, n-heptane at 300 K in nitrogen at 600 K, 2D)", ""]
     if s.get("status") != "completed":
         return lines + [f"status: {s.get('status')} {s.get('message', '')}", ""]
-    m = s["metrics"]
+    m = s.get("metrics", {})
     lines += [f"{s['status']} in {s['wall_s']:.0f} s ({s['steps']} steps); evaporated "
               f"{100 * m['evaporated_fraction']['value']:.2f} % of the liquid; splits "
               f"{m['split_merge_splits']['value']:.0f}, merges {m['split_merge_merges']['value']:.0f}; "
@@ -218,12 +219,15 @@ def plots(curves: dict, static: dict, rates: dict) -> None:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--reuse", action="store_true", help="only rebuild from finished runs")
+    ap.add_argument("--skip", nargs="*", default=[], choices=["stefan", "static", "cost", "drop"],
+                    help="sections to take from earlier runs only (as --reuse)")
     args = ap.parse_args()
     WORK.mkdir(parents=True, exist_ok=True)
-    st, curves = stefan_section(args.reuse)
-    sd, static = static_section(args.reuse)
-    co, rates = cost_section(args.reuse)
-    dr = drop_section(args.reuse)
+    reuse = {k: args.reuse or k in args.skip for k in ("stefan", "static", "cost", "drop")}
+    st, curves = stefan_section(reuse["stefan"])
+    sd, static = static_section(reuse["static"])
+    co, rates = cost_section(reuse["cost"])
+    dr = drop_section(reuse["drop"])
     plots(curves, static, rates)
     text = ["<!-- written by benchmarks/evaporation.py: do not edit by hand -->",
             "", *st, "", *sd, "", *co, "", *dr, "![Stefan tube and static drop](evaporation_results.png)", ""]

@@ -21,6 +21,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 from pydantic import Field as F
 
 from sphkit.api import Field, Physics, PluginConfig, hookimpl
@@ -38,26 +39,60 @@ class OpenBoundaryConfig(PluginConfig):
     outflow: bool = F(True, description="remove fluid particles that leave the domain across a non-periodic side")
 
 
-def free_neighbour_weights(sim, inside: np.ndarray):
-    """Pairs (held a, free fluid b) of the pair list with their W, and sum_b W per particle."""
-    P, nb = sim.particles, sim.nbrs
-    rows = np.repeat(np.arange(P.n), np.diff(nb.offsets[: P.n + 1]))
-    cols = nb.idx[: rows.size]
-    w = nb.w[: rows.size]
-    keep = inside[rows] & ~inside[cols] & (P["mobile"][cols] == 1)
-    rows, cols, w = rows[keep], cols[keep], w[keep]
-    return rows, cols, w, np.bincount(rows, weights=w, minlength=P.n)
+@njit(cache=True)
+def free_average(offsets, idx, w, inside, mobile, values, out):
+    """out[a] = Shepard average of `values` over the free fluid neighbours of each region
+    particle a (NaN where it has none)."""
+    for a in range(inside.size):
+        out[a] = np.nan
+        if not inside[a]:
+            continue
+        ws = 0.0
+        acc = 0.0
+        for k in range(offsets[a], offsets[a + 1]):
+            b = idx[k]
+            if mobile[b] == 1 and not inside[b]:
+                ws += w[k]
+                acc += w[k] * values[b]
+        if ws > 0.0:
+            out[a] = acc / ws
 
 
-def fluid_neighbour_weights(sim, inside: np.ndarray):
-    """Pairs (region particle a, any fluid b) of the pair list with their W, and sum_b W."""
-    P, nb = sim.particles, sim.nbrs
-    rows = np.repeat(np.arange(P.n), np.diff(nb.offsets[: P.n + 1]))
-    cols = nb.idx[: rows.size]
-    w = nb.w[: rows.size]
-    keep = inside[rows] & (P["mobile"][cols] == 1)
-    rows, cols, w = rows[keep], cols[keep], w[keep]
-    return rows, cols, w, np.bincount(rows, weights=w, minlength=P.n)
+@njit(cache=True)
+def sweep_velocities(offsets, idx, w, inside, mobile, u, max_sweeps):
+    """Region particles take the Shepard average velocity of their known fluid neighbours,
+    sweep after sweep (Jacobi: a sweep reads only what earlier sweeps set), starting from the
+    free fluid; a region particle no sweep reaches is set at rest."""
+    n, dim = u.shape
+    known = np.empty(n, np.bool_)
+    for a in range(n):
+        known[a] = not inside[a]
+    acc = np.zeros(dim)
+    for _ in range(max_sweeps):
+        reached = np.zeros(n, np.bool_)
+        for a in range(n):
+            if known[a]:
+                continue
+            ws = 0.0
+            acc[:] = 0.0
+            for k in range(offsets[a], offsets[a + 1]):
+                b = idx[k]
+                if mobile[b] == 1 and known[b]:
+                    ws += w[k]
+                    for d in range(dim):
+                        acc[d] += w[k] * u[b, d]
+            if ws > 0.0:
+                for d in range(dim):
+                    u[a, d] = acc[d] / ws
+                reached[a] = True
+        if not reached.any():
+            break
+        for a in range(n):
+            known[a] = known[a] or reached[a]
+    for a in range(n):
+        if not known[a]:
+            for d in range(dim):
+                u[a, d] = 0.0
 
 
 class OpenBoundary(Physics):
@@ -97,14 +132,16 @@ class OpenBoundary(Physics):
             return
         P = sim.particles
         inside = self._region(sim)
-        weights = free_neighbour_weights(sim, inside) if mirrored else None
+        nb = sim.nbrs
         for name, value in self.config.hold.items():
-            P[name][inside] = value
-            if weights is not None:
-                rows, cols, w, acc0 = weights
-                acc1 = np.bincount(rows, weights=w * P[name][cols], minlength=P.n)
-                near = inside & (acc0 > 0)
-                P[name][near] = 2.0 * value - acc1[near] / acc0[near]
+            if mirrored:
+                avg = np.empty(P.n)
+                free_average(nb.offsets, nb.idx, nb.w, inside, P["mobile"], P[name], avg)
+                near = inside & np.isfinite(avg)
+                P[name][inside & ~near] = value
+                P[name][near] = 2.0 * value - avg[near]
+            else:
+                P[name][inside] = value
 
     def _outlet(self, sim) -> None:
         """Buffer particles: rho_0 of their phase, and the velocity of the free fluid carried
@@ -117,20 +154,8 @@ class OpenBoundary(Physics):
         if not inside.any():
             return
         P["rho"][inside] = sim.phases["rho0"][P["phase"][inside]]
-        rows, cols, w, _ = fluid_neighbour_weights(sim, inside)
-        u = P["u"].copy()
-        known = ~inside  # free fluid; buffer particles join as the sweeps reach them
-        for _ in range(self.sweeps):
-            seen = known[cols]
-            wsum = np.bincount(rows, weights=w * seen, minlength=P.n)
-            reach = inside & ~known & (wsum > 0)
-            if not reach.any():
-                break
-            for d in range(sim.dim):
-                acc = np.bincount(rows, weights=w * seen * u[cols, d], minlength=P.n)
-                u[reach, d] = acc[reach] / wsum[reach]
-            known |= reach
-        P["u"][inside] = np.where(known[inside, None], u[inside], 0.0)
+        nb = sim.nbrs
+        sweep_velocities(nb.offsets, nb.idx, nb.w, inside, P["mobile"], P["u"], self.sweeps)
 
     def rates(self, sim):
         """Buffer particles move kinematically: no acceleration, no density change (the outlet

@@ -82,8 +82,8 @@ class StaticDrop(Physics):
         liq = (P["phase"] == self.kl) & (P["mobile"] == 1)
         r = np.linalg.norm(P["x"] - np.asarray(self.config.center), axis=1)
         gas = (P["phase"] == self.kg) & (P["mobile"] == 1) & (r < self.config.r_L)
-        self.samples.append((sim.t, self._volume(sim) / self.V0, float(np.mean(P["Y_s"][liq])),
-                             float(np.mean(P["rho"][gas]))))
+        rho_g = float(np.mean(P["rho"][gas])) if gas.any() else float("nan")
+        self.samples.append((sim.t, self._volume(sim) / self.V0, float(np.mean(P["Y_s"][liq])), rho_g))
 
     def after_step(self, sim):
         self._sample(sim)
@@ -91,7 +91,7 @@ class StaticDrop(Physics):
     def _reference(self, sim):
         t, s, Y_s, rho_g = np.array(self.samples).T
         rho_l = sim.scene.phases[self.config.liquid]["rho0"]
-        K = rho_g.mean() * self.D / rho_l * math.log((1.0 - self.config.Y_L) / (1.0 - Y_s.mean()))
+        K = np.nanmean(rho_g) * self.D / rho_l * math.log((1.0 - self.config.Y_L) / (1.0 - Y_s.mean()))
         ref = law_s(4.0 * K * t / self.r0 ** 2, self.config.r_L / self.r0)
         return t, s, ref, K
 
@@ -105,7 +105,9 @@ class StaticDrop(Physics):
     def diagnostics(self, sim):
         self._sim = sim
         t, s, ref, K = self._reference(sim)
-        sel = ref >= self.config.until
+        sel = (ref >= self.config.until) & np.isfinite(s)
+        if not sel.any():
+            raise ValueError("analysis.static_drop: no sample while the law is above `until` (run longer?)")
         err = float(np.max(np.abs(s[sel] - ref[sel]) / ref[sel]))
         out = {
             "r2_error": {"value": float(s[sel][-1]), "reference": float(ref[sel][-1]), "error": err,

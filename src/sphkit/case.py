@@ -79,6 +79,8 @@ class Output(Strict):
     fields: list[str] | None = Field(None, description="fields to write; default all")
     pictures: int = Field(3, ge=0, le=1000, description="PNG snapshots over the run")
     color_by: str = Field("phase", description="field that colours the pictures (or 'speed')")
+    checkpoint_every: int | None = Field(1000, ge=1, description="steps between checkpoints (DIR/checkpoint.pkl, "
+                                                                 "for sphkit run --resume DIR); null: none")
 
 
 class Body(Strict):

@@ -27,15 +27,16 @@ def cmd_check(args) -> int:
 
 
 def cmd_run(args) -> int:
+    from .checkpoint import CheckpointError
     from .runner import OutputExists, run_plan
     case, plan = _load(args)
-    out = Path(args.out) if args.out else Path("runs") / case.name
+    out = Path(args.resume or args.out or Path("runs") / case.name)
     if not args.quiet:
         print(format_plan(plan), file=sys.stderr)
         print(f"writing to {out}/", file=sys.stderr)
     try:
-        res = run_plan(plan, out, overwrite=args.overwrite, quiet=args.quiet)
-    except OutputExists as exc:
+        res = run_plan(plan, out, overwrite=args.overwrite, quiet=args.quiet, resume=bool(args.resume))
+    except (OutputExists, CheckpointError) as exc:
         print(f"sphkit: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except Exception as exc:  # a failure during the run: its directory is marked failed
@@ -193,6 +194,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--out", help="output directory (default runs/<case name>)")
     r.add_argument("--overwrite", action="store_true", help="replace an existing output directory")
     r.add_argument("--quiet", action="store_true", help="no plan or progress lines")
+    r.add_argument("--resume", metavar="DIR", help="continue the run in DIR from its last checkpoint "
+                                                   "(the same case and --set overrides)")
     r.set_defaults(func=cmd_run)
     c = with_case(sub.add_parser("check", help="validate a case and print its plan"))
     c.set_defaults(func=cmd_check)

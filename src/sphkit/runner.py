@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import checkpoint
 from .case import case_json
 from .guards import Guards
 from .output.hdf5 import ResultFile, versions
@@ -141,43 +142,68 @@ class Progress:
               f"{rate:.3g} particle-steps/s  ETA {eta:6.1f} s{extra}", file=self.stream, flush=True)
 
 
-def run_plan(plan: Plan, out: Path, overwrite: bool = False, quiet: bool = False) -> RunResult:
+def run_plan(plan: Plan, out: Path, overwrite: bool = False, quiet: bool = False,
+             resume: bool = False) -> RunResult:
     """Run a planned case to its end time, writing everything into `out`; an error on the
-    way leaves summary.json with status 'failed' (and re-raises)."""
+    way leaves summary.json with status 'failed' (and re-raises). With `resume`, continue the
+    run in `out` from its last checkpoint."""
     out = Path(out)
-    prepare_out_dir(out, overwrite)
+    state = None
+    if resume:
+        state = checkpoint.load(out / checkpoint.NAME, case_json(plan.case))
+    else:
+        prepare_out_dir(out, overwrite)
     try:
-        return _run(plan, out, quiet)
+        return _run(plan, out, quiet, state)
     except Exception as exc:
         mark_failed(out, plan.case.name, exc)
         raise
 
 
-def _run(plan: Plan, out: Path, quiet: bool) -> RunResult:
+def _run(plan: Plan, out: Path, quiet: bool, state: dict | None = None) -> RunResult:
     case = plan.case
     wall0 = time.perf_counter()
     sim = Simulation(plan)
     sim.setup()
-    result = ResultFile(out / "result.h5", case_json(case), case.output.fields)
     pics = out / "pictures"
     tc, oc = case.time, case.output
     snaps = Schedule(tc.t_end, oc.snapshots)
     pics_due = Schedule(tc.t_end, oc.pictures)
+    progress = Progress(tc.t_end, tc.progress_s, quiet=quiet)
+    guards = Guards.for_case(case, stream=None if quiet else sys.stderr)
+    dt_first = None
+    if state is None:
+        result = ResultFile(out / "result.h5", case_json(case), case.output.fields)
+    else:  # resume: the checkpointed state, and the file without what came after it
+        checkpoint.restore(sim, state)
+        d = state["driver"]
+        snaps.done, pics_due.done, dt_first = d["snapshots_done"], d["pictures_done"], d["dt_first"]
+        vars(guards).update(d["guards"])
+        result = ResultFile.reopen(out / "result.h5", case.output.fields, sim.step)
+        write_xdmf(out / "result.xdmf", "result.h5", result.snapshots, sim.dim)
+        if not quiet:
+            print(f"sphkit: resuming at step {sim.step}, t = {sim.t:.6g} s", file=sys.stderr)
+
+    def save_checkpoint() -> None:
+        """After a reorder (the pair list is rebuilt from the positions, as on resume)."""
+        sim.reorder()
+        sim._last_reorder = sim.step
+        driver = {"snapshots_done": snaps.done, "pictures_done": pics_due.done, "dt_first": dt_first,
+                  "guards": {k: v for k, v in vars(guards).items() if k != "stream"}}
+        checkpoint.save(out / checkpoint.NAME, sim, case_json(case), driver)
 
     def picture(tag: str) -> None:
         pics.mkdir(exist_ok=True)
         snapshot(pics / f"{tag}.png", sim.particles, sim.phases.names, sim.t, oc.color_by,
                  sim.dx, title=case.name)
 
-    result.write(sim.particles, sim.t, sim.step)
-    write_xdmf(out / "result.xdmf", "result.h5", result.snapshots, sim.dim)
-    if oc.pictures:
-        picture("t0000")
-    progress = Progress(tc.t_end, tc.progress_s, quiet=quiet)
-    guards = Guards.for_case(case, stream=None if quiet else sys.stderr)
+    if state is None:
+        result.write(sim.particles, sim.t, sim.step)
+        write_xdmf(out / "result.xdmf", "result.h5", result.snapshots, sim.dim)
+        if oc.pictures:
+            picture("t0000")
     status, message = "completed", ""
     step_times: list[float] = []
-    dt_first = None
     setup_s = time.perf_counter() - wall0
     try:
         while sim.t < tc.t_end * (1 - 1e-12):
@@ -204,6 +230,8 @@ def _run(plan: Plan, out: Path, quiet: bool) -> RunResult:
                 write_xdmf(out / "result.xdmf", "result.h5", result.snapshots, sim.dim)
             if pics_due.reached(sim.t):
                 picture(f"t{pics_due.done:04d}")
+            if oc.checkpoint_every and sim.step % oc.checkpoint_every == 0:
+                save_checkpoint()
             progress.update(sim, guards)
     except Unstable as exc:
         status, message = "unstable", str(exc) + "; the snapshots written before it are kept in result.h5"

@@ -34,6 +34,22 @@ class ResultFile:
             f.attrs["created"] = datetime.now(timezone.utc).isoformat()
             f.create_group("snapshots")
 
+    @classmethod
+    def reopen(cls, path: Path, fields: list[str] | None, upto_step: int) -> "ResultFile":
+        """Continue a file after a resume: snapshots written after `upto_step` (by the run that
+        was killed after its last checkpoint) are removed and will be written again."""
+        self = cls.__new__(cls)
+        self.path, self.fields, self.snapshots = Path(path), fields, []
+        with h5py.File(self.path, "a") as f:
+            for name in sorted(f["snapshots"]):
+                g = f["snapshots"][name]
+                if int(g.attrs["step"]) > upto_step:
+                    del f["snapshots"][name]
+                    continue
+                shapes = {k: (g[k].shape, g[k].dtype) for k in g}
+                self.snapshots.append((name, float(g.attrs["time"]), int(g.attrs["step"]), shapes))
+        return self
+
     def write(self, particles, t: float, step: int) -> str:
         """Write every (or the chosen) field of the current state; return the group name."""
         name = f"{len(self.snapshots):06d}"

@@ -1,0 +1,86 @@
+"""Checkpoint and resume: a run killed with SIGKILL and resumed ends bit-identical to one that
+was never interrupted; a resume that cannot work says why."""
+import json
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+import pytest
+
+from conftest import CASES
+
+CASE = str(CASES / "drop_in_gas_rest.yaml")
+SETS = ["--set", "resolution.nx=16", "--set", "time.t_end=2e-5", "--set", "output.checkpoint_every=25",
+        "--set", "output.pictures=0", "--set", "output.snapshots=4"]
+
+
+def sphkit(*args) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-m", "sphkit.cli", "run", CASE, "--quiet", *args, *SETS],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def final_state(out) -> dict:
+    with h5py.File(out / "result.h5") as f:
+        g = f["snapshots"]
+        last = g[sorted(g)[-1]]
+        return {"step": int(last.attrs["step"]), "n_snapshots": len(g), **{k: last[k][()] for k in last}}
+
+
+def checkpoint_step(out) -> int | None:
+    try:
+        import pickle
+        with open(out / "checkpoint.pkl", "rb") as f:
+            return pickle.load(f)["sim"]["step"]
+    except (OSError, EOFError, KeyError):
+        return None
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(tmp_path_factory):
+    out = tmp_path_factory.mktemp("ck") / "whole"
+    p = sphkit("--out", str(out))
+    assert p.wait(timeout=300) == 0, p.stderr.read()
+    return out
+
+
+def test_killed_runs_resume_to_the_same_final_state(uninterrupted, tmp_path):
+    reference = final_state(uninterrupted)
+    summary = json.loads((uninterrupted / "summary.json").read_text())
+    rng = random.Random(12)
+    for k in range(2):
+        out = tmp_path / f"killed{k}"
+        p = sphkit("--out", str(out))
+        t0 = time.time()
+        while checkpoint_step(out) is None and p.poll() is None and time.time() - t0 < 120:
+            time.sleep(0.05)
+        time.sleep(rng.uniform(0.0, 0.8))  # a random moment after the first checkpoint
+        if p.poll() is not None:
+            pytest.skip("the run finished before it could be killed (machine too fast for this test)")
+        os.kill(p.pid, signal.SIGKILL)
+        p.wait()
+        killed_at = checkpoint_step(out)
+        r = sphkit("--resume", str(out))
+        assert r.wait(timeout=300) == 0, r.stderr.read()
+        state = final_state(out)
+        assert state["step"] == reference["step"] and state["n_snapshots"] == reference["n_snapshots"]
+        for name in ("x", "u", "rho", "m", "p"):
+            assert np.array_equal(state[name], reference[name]), f"{name} differs after resuming at {killed_at}"
+        resumed = json.loads((out / "summary.json").read_text())
+        assert resumed["metrics"] == summary["metrics"] and resumed["steps"] == summary["steps"]
+
+
+def test_resume_of_another_case_is_refused(uninterrupted):
+    p = subprocess.run([sys.executable, "-m", "sphkit.cli", "run", CASE, "--quiet", "--resume", str(uninterrupted),
+                        *SETS, "--set", "resolution.nx=18"], capture_output=True, text=True)
+    assert p.returncode == 2 and "differs from the one the checkpointed run used" in p.stderr
+
+
+def test_resume_without_a_checkpoint_is_refused(tmp_path):
+    p = subprocess.run([sys.executable, "-m", "sphkit.cli", "run", CASE, "--quiet", "--resume", str(tmp_path)],
+                       capture_output=True, text=True)
+    assert p.returncode == 2 and "no checkpoint" in p.stderr
