@@ -53,6 +53,8 @@ class Resolution(Strict):
                            description="particles across the domain's first axis (sets dx)")
     h_over_dx: float = Field(1.3, ge=1.0, le=3.0, description="smoothing length h / dx")
     kernel: Literal["hyperbolic", "cubic_spline", "wendland_c2"] = "wendland_c2"
+    max_particles: int = Field(5_000_000, ge=1, description="refuse a case whose bodies would place more "
+                                                               "particles (a guard against a mistyped dx or nx)")
     neighbor_skin: float = Field(0.2, ge=0.0, le=1.0,
                                  description="Verlet skin / h: pairs are reused until a particle moves half of it (0: search every evaluation)")
 
@@ -213,7 +215,11 @@ def parse_override(text: str) -> tuple[list[str], Any]:
     if "=" not in text:
         raise CaseError(f"--set {text!r}: expected KEY=VALUE, e.g. resolution.nx=50")
     key, value = text.split("=", 1)
-    return key.strip().split("."), yaml.safe_load(value)
+    try:
+        return key.strip().split("."), yaml.safe_load(value)
+    except yaml.YAMLError as exc:
+        first = str(exc).splitlines()[0]
+        raise CaseError(f"--set {text!r}: the value is not valid YAML ({first})") from None
 
 
 def apply_override(raw: dict, path: list[str], value: Any) -> None:
@@ -306,7 +312,27 @@ def load_case(path: str | Path, overrides: list[str] = ()):
     return validate_case(raw, base_dir=Path(path).parent)
 
 
+#: sections of a case that are mappings, and the one that is a list
+MAPPINGS = ("domain", "resolution", "phases", "materials", "physics", "analysis", "time", "output", "parameters")
+
+
+def _check_shape(raw: dict) -> None:
+    """Sections of the wrong kind (a number where a mapping belongs) are named before anything
+    reads them."""
+    for key in MAPPINGS:
+        if raw.get(key) is not None and not isinstance(raw[key], dict):
+            raise CaseError(f"{key}: expected a mapping (key: value lines), got {type(raw[key]).__name__} "
+                            f"{raw[key]!r}")
+    for key in ("phases", "physics", "analysis"):
+        for name, value in (raw.get(key) or {}).items():
+            if value is not None and not isinstance(value, dict):
+                raise CaseError(f"{key}.{name}: expected a mapping, got {type(value).__name__} {value!r}")
+    if raw.get("bodies") is not None and not isinstance(raw["bodies"], list):
+        raise CaseError(f"bodies: expected a list of bodies, got {type(raw['bodies']).__name__}")
+
+
 def validate_case(raw: dict, base_dir: Path | None = None):
+    _check_shape(raw)
     extra = raw.get("plugins") or []
     if not isinstance(extra, list):
         raise CaseError("plugins: must be a list of module names or .py files")

@@ -89,6 +89,21 @@ class Layout:
     initial: dict[str, np.ndarray]
 
 
+def _check_size(case, body, i: int) -> None:
+    """Refuse, before allocating it, a body that would hold more than resolution.max_particles."""
+    dx, dim = case.dx, case.dimension
+    if body.lo is not None and body.hi is not None:
+        extent = np.abs(np.array(body.hi, float) - np.array(body.lo, float)) + 2 * body.layers * dx
+    else:
+        extent = np.full(dim, 2.0 * float(body.radius or 0.0))
+    n = float(np.prod(extent / dx + 1.0))
+    limit = case.resolution.max_particles
+    if not np.isfinite(n) or n > limit:
+        raise CaseError(f"bodies.{i}: at dx = {dx:.3g} m it would hold about {n:.3g} particles, more than "
+                        f"resolution.max_particles = {limit}; check resolution.dx / resolution.nx "
+                        "(or raise max_particles)")
+
+
 def build_layout(case) -> Layout:
     """Place every body's particles and evaluate their initial values.
 
@@ -103,6 +118,7 @@ def build_layout(case) -> Layout:
     values: dict[str, list[tuple[int, np.ndarray]]] = {}
     count = 0
     for i, b in enumerate(case.bodies):
+        _check_size(case, b, i)
         pts = body_points(b, dim, dx, anchor)
         if b.where is not None:
             pts = pts[inside(b, pts, params, f"bodies.{i}")]
