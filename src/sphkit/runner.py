@@ -143,10 +143,10 @@ class Progress:
 
 
 def run_plan(plan: Plan, out: Path, overwrite: bool = False, quiet: bool = False,
-             resume: bool = False) -> RunResult:
+             resume: bool = False, callback=None) -> RunResult:
     """Run a planned case to its end time, writing everything into `out`; an error on the
     way leaves summary.json with status 'failed' (and re-raises). With `resume`, continue the
-    run in `out` from its last checkpoint."""
+    run in `out` from its last checkpoint. `callback(ProgressInfo)` is called after every step."""
     out = Path(out)
     state = None
     if resume:
@@ -154,13 +154,13 @@ def run_plan(plan: Plan, out: Path, overwrite: bool = False, quiet: bool = False
     else:
         prepare_out_dir(out, overwrite)
     try:
-        return _run(plan, out, quiet, state)
+        return _run(plan, out, quiet, state, callback)
     except Exception as exc:
         mark_failed(out, plan.case.name, exc)
         raise
 
 
-def _run(plan: Plan, out: Path, quiet: bool, state: dict | None = None) -> RunResult:
+def _run(plan: Plan, out: Path, quiet: bool, state: dict | None = None, callback=None) -> RunResult:
     case = plan.case
     wall0 = time.perf_counter()
     sim = Simulation(plan)
@@ -233,6 +233,9 @@ def _run(plan: Plan, out: Path, quiet: bool, state: dict | None = None) -> RunRe
             if oc.checkpoint_every and sim.step % oc.checkpoint_every == 0:
                 save_checkpoint()
             progress.update(sim, guards)
+            if callback is not None:
+                from .runs import ProgressInfo
+                callback(ProgressInfo(sim.step, sim.t, tc.t_end, sim.dt, sim.particles.n))
     except Unstable as exc:
         status, message = "unstable", str(exc) + "; the snapshots written before it are kept in result.h5"
         print(f"sphkit: {message}", file=sys.stderr)
