@@ -64,6 +64,9 @@ def test_killed_runs_resume_to_the_same_final_state(uninterrupted, tmp_path):
         os.kill(p.pid, signal.SIGKILL)
         p.wait()
         killed_at = checkpoint_step(out)
+        with h5py.File(out / "result.h5") as f:  # readable after the kill, every snapshot whole
+            for g in f["snapshots"].values():
+                assert {"x", "u", "rho"} <= set(g) and g["x"].shape[0] == g.attrs["n"]
         r = sphkit("--resume", str(out))
         assert r.wait(timeout=300) == 0, r.stderr.read()
         state = final_state(out)

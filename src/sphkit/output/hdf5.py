@@ -43,7 +43,7 @@ class ResultFile:
         with h5py.File(self.path, "a") as f:
             for name in sorted(f["snapshots"]):
                 g = f["snapshots"][name]
-                if int(g.attrs["step"]) > upto_step:
+                if "step" not in g.attrs or "x" not in g or int(g.attrs["step"]) > upto_step:
                     del f["snapshots"][name]
                     continue
                 shapes = {k: (g[k].shape, g[k].dtype) for k in g}
