@@ -48,17 +48,20 @@ def uninterrupted(tmp_path_factory):
     return out
 
 
-def test_killed_runs_resume_to_the_same_final_state(uninterrupted, tmp_path):
+def kill_and_resume(uninterrupted, tmp_path, kills: int, seed: int) -> list[int]:
+    """Kill runs with SIGKILL at random moments after their first checkpoint, resume each, and
+    compare with the uninterrupted run; returns the checkpoint steps they resumed from."""
     reference = final_state(uninterrupted)
     summary = json.loads((uninterrupted / "summary.json").read_text())
-    rng = random.Random(12)
-    for k in range(2):
+    rng = random.Random(seed)
+    resumed_from = []
+    for k in range(kills):
         out = tmp_path / f"killed{k}"
         p = sphkit("--out", str(out))
         t0 = time.time()
         while checkpoint_step(out) is None and p.poll() is None and time.time() - t0 < 120:
             time.sleep(0.05)
-        time.sleep(rng.uniform(0.0, 0.8))  # a random moment after the first checkpoint
+        time.sleep(rng.uniform(0.0, 1.5))  # a random moment after the first checkpoint
         if p.poll() is not None:
             pytest.skip("the run finished before it could be killed (machine too fast for this test)")
         os.kill(p.pid, signal.SIGKILL)
@@ -75,6 +78,19 @@ def test_killed_runs_resume_to_the_same_final_state(uninterrupted, tmp_path):
             assert np.array_equal(state[name], reference[name]), f"{name} differs after resuming at {killed_at}"
         resumed = json.loads((out / "summary.json").read_text())
         assert resumed["metrics"] == summary["metrics"] and resumed["steps"] == summary["steps"]
+        resumed_from.append(killed_at)
+    return resumed_from
+
+
+def test_killed_runs_resume_to_the_same_final_state(uninterrupted, tmp_path):
+    kill_and_resume(uninterrupted, tmp_path, kills=2, seed=12)
+
+
+@pytest.mark.slow
+def test_twenty_kills_resume_to_the_same_final_state(uninterrupted, tmp_path):
+    steps = kill_and_resume(uninterrupted, tmp_path, kills=20, seed=2026)
+    print("resumed from checkpoint steps", steps)
+    assert len(set(steps)) > 3  # the kills fell at different moments
 
 
 def test_resume_of_another_case_is_refused(uninterrupted):

@@ -134,3 +134,11 @@ def test_known_escapes_are_rejected(tmp_path, monkeypatch):
 @given(raw=SECTIONS)
 def test_generated_case_files_never_give_a_traceback_long(tmp_path, monkeypatch, raw):
     test_generated_case_files_never_give_a_traceback.hypothesis.inner_test(tmp_path, monkeypatch, raw)
+
+
+def test_a_probe_phase_and_a_missing_output_are_rejected_at_check_time(tmp_path, monkeypatch):
+    """Found at `sphkit run` before (after particles existed); now `sphkit check` names them."""
+    rc, err = check(tmp_path, monkeypatch, CASES / "drop_in_gas_rest.yaml", ["analysis.drop_check.phase=nope"])
+    assert rc == 2 and "analysis.drop_check.phase: 'nope' is not a phase" in err
+    rc, err = check(tmp_path, monkeypatch, CASES / "stefan.yaml", ["physics.phase_change.enabled=false"])
+    assert rc == 2 and "analysis.stefan_flux reads the particle field 'Y_s'" in err and "phase_change" in err

@@ -31,6 +31,7 @@ class ContactAngleCheck(Physics):
     section = "analysis"
     summary = "sessile-drop contact angle from the cap's height and base"
     Config = ContactAngleConfig
+    phase_config = ("phase",)
     optional = ("contact_angle_deg",)
 
 

@@ -42,6 +42,7 @@ class DamBreakFront(Physics):
     section = "analysis"
     summary = "surge-front position against Koshizuka & Oka (1996)"
     Config = DamBreakConfig
+    phase_config = ("phase",)
 
 
     def setup(self, sim):

@@ -42,6 +42,7 @@ class DiffusionProfile(Physics):
     section = "analysis"
     summary = "error against the 1D erf / erfc diffusion solutions"
     Config = DiffusionProfileConfig
+    phase_config = ("phase_below", "phase_above")
 
 
     def _props(self, phases: dict, name: str) -> tuple[float, float]:

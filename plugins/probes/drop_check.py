@@ -61,6 +61,7 @@ class DropCheck(Physics):
     section = "analysis"
     summary = "drop shape, Laplace pressure, spurious currents and stability"
     Config = DropCheckConfig
+    phase_config = ("phase",)
 
 
     def setup(self, sim):

@@ -73,6 +73,7 @@ class DropOscillation(Physics):
     section = "analysis"
     summary = "mode-2 drop oscillation: period and damping against linear theory"
     Config = DropOscillationConfig
+    phase_config = ("phase",)
 
     def setup(self, sim):
         self.k = self.phase_index(sim, self.config.phase)

@@ -58,6 +58,7 @@ class ImpactSpreading(Physics):
     section = "analysis"
     summary = "spreading factor and height of a drop hitting a wall"
     Config = ImpactSpreadingConfig
+    phase_config = ("phase",)
     optional = ("contact_angle_deg",)
 
     def setup(self, sim):

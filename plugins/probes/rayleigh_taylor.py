@@ -46,6 +46,7 @@ class RayleighTaylor(Physics):
     section = "analysis"
     summary = "Rayleigh-Taylor bubble and spike positions against He et al. (1999)"
     Config = RayleighTaylorConfig
+    phase_config = ("light",)
 
     def setup(self, sim):
         self.k = self.phase_index(sim, self.config.light)

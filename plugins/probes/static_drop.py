@@ -55,6 +55,8 @@ class StaticDrop(Physics):
     section = "analysis"
     summary = "evaporating drop in stagnant gas: (r_s/r_0)^2 against the 2D quasi-steady law"
     Config = StaticDropConfig
+    phase_config = ("liquid", "gas")
+    reads = ("Y_s",)
 
     def setup(self, sim):
         if sim.dim != 2:

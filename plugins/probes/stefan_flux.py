@@ -53,6 +53,8 @@ class StefanFlux(Physics):
     section = "analysis"
     summary = "Stefan-tube evaporation flux against the seed's steady formula"
     Config = StefanFluxConfig
+    phase_config = ("liquid", "gas")
+    reads = ("Y", "Y_s")
 
     def setup(self, sim):
         c = self.config

@@ -168,6 +168,11 @@ class Physics:
     requires: ClassVar[tuple[str, ...]] = ()
     #: run values (sim.shared) it reads if some active physics provides them
     optional: ClassVar[tuple[str, ...]] = ()
+    #: names of its config fields that name a phase (checked against the case at plan time)
+    phase_config: ClassVar[tuple[str, ...]] = ()
+    #: particle fields it reads outside its pair terms (checked at plan time: a probe must
+    #: not find at its first step that the field it measures is not allocated)
+    reads: ClassVar[tuple[str, ...]] = ()
 
     def __init__(self, config: PluginConfig):
         self.config = config

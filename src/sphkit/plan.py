@@ -117,6 +117,18 @@ def check_contracts(physics: list[Physics], scene: Scene, fields: dict[str, Fiel
     for phys in physics:
         provided |= set(phys.provides)
     for phys in physics:
+        where = f"{phys.section}.{phys.name}"
+        for key in phys.phase_config:
+            value = getattr(phys.config, key, None)
+            if value is not None and value not in scene.phases:
+                raise ValueError(f"{where}.{key}: {value!r} is not a phase of the case "
+                                 f"(phases: {', '.join(scene.phases)})")
+        for name in phys.reads:
+            if name not in fields and name not in core:
+                who = sorted(h for h in (hints or {}).get(name, []) if h != phys.name)
+                raise ValueError(f"{where} reads the particle field {name!r}, which no active physics "
+                                 f"allocates{' (' + ' or '.join(who) + ' would)' if who else ''}; enable it or "
+                                 f"remove {where}")
         for name in phys.requires:
             if name not in provided:
                 who = sorted(p.name for p in physics if name in p.provides)
