@@ -55,15 +55,18 @@ def kill_and_resume(uninterrupted, tmp_path, kills: int, seed: int) -> list[int]
     summary = json.loads((uninterrupted / "summary.json").read_text())
     rng = random.Random(seed)
     resumed_from = []
-    for k in range(kills):
+    for k in range(3 * kills):
+        if len(resumed_from) == kills:
+            break
         out = tmp_path / f"killed{k}"
         p = sphkit("--out", str(out))
         t0 = time.time()
         while checkpoint_step(out) is None and p.poll() is None and time.time() - t0 < 120:
             time.sleep(0.05)
-        time.sleep(rng.uniform(0.0, 1.5))  # a random moment after the first checkpoint
-        if p.poll() is not None:
-            pytest.skip("the run finished before it could be killed (machine too fast for this test)")
+        time.sleep(rng.uniform(0.0, 1.0))  # a random moment after the first checkpoint
+        if p.poll() is not None:  # it finished first: not a kill, try another moment
+            p.wait()
+            continue
         os.kill(p.pid, signal.SIGKILL)
         p.wait()
         killed_at = checkpoint_step(out)
@@ -79,6 +82,7 @@ def kill_and_resume(uninterrupted, tmp_path, kills: int, seed: int) -> list[int]
         resumed = json.loads((out / "summary.json").read_text())
         assert resumed["metrics"] == summary["metrics"] and resumed["steps"] == summary["steps"]
         resumed_from.append(killed_at)
+    assert len(resumed_from) == kills, f"only {len(resumed_from)} of {kills} runs could be killed in time"
     return resumed_from
 
 
