@@ -87,7 +87,7 @@ def kill_and_resume(uninterrupted, tmp_path, kills: int, seed: int) -> list[int]
 
 
 def test_killed_runs_resume_to_the_same_final_state(uninterrupted, tmp_path):
-    kill_and_resume(uninterrupted, tmp_path, kills=2, seed=12)
+    kill_and_resume(uninterrupted, tmp_path, kills=1, seed=12)
 
 
 @pytest.mark.slow

@@ -86,7 +86,8 @@ def test_contact_angle_measure_on_a_lattice_cap(theta):
     assert measured == pytest.approx(theta, abs=1.5)
 
 
-@pytest.mark.parametrize("theta", [60.0, 90.0, 120.0])
+@pytest.mark.parametrize("theta", [pytest.param(60.0, marks=pytest.mark.slow), 90.0,
+                                   pytest.param(120.0, marks=pytest.mark.slow)])
 def test_sessile_drop_settles_to_the_imposed_contact_angle(theta, tmp_path):
     """A half-disc (90 deg; for 90 deg a 126 deg cap) on a free-slip wall, 10 particles per
     radius, 3 ms (2 capillary times): the measured angle is within 6 deg of the imposed one. Measured: 64.6 / 93.9 /
@@ -94,7 +95,8 @@ def test_sessile_drop_settles_to_the_imposed_contact_angle(theta, tmp_path):
     a margin: before walls stopped being a phase (gas at the liquid-labelled floor took
     ~2 mu_g) it read 64.8 / 93.9 / 124.3, and that code with the walls labelled gas instead
     gave 118.8 for 120 at 6 ms (121.1 labelled liquid): the gas wedge at the contact line moves
-    the angle by 2-4 deg. Reducing the bias is the work of the two-phase convergence issue."""
+    the angle by 2-4 deg. Reducing the bias is the work of the two-phase convergence issue.
+    60 and 120 deg run with `pytest -m slow` (suite time; the 90 deg case starts away from it)."""
     start, sets = 90.0, []
     if theta == 90.0:  # a test must not start at its answer: a 126 deg cap (R 0.4 mm, centre 0.25 mm up)
         start, sets = 125.6, ["bodies.1.center=[0.0, 2.5e-4]", "bodies.1.radius=4.0e-4"]  # measured start
