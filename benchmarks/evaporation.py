@@ -37,6 +37,12 @@ STEFAN = {
     "ethanol, CoolProp (no data file)": [(n, n * 2.0 / 3.5, ETHANOL) for n in (35, 70, 140)],
 }
 STATIC = [(36, 6.0), (48, 8.0)]
+#: the static drop at 6 per r_0 with each backend that has n-heptane (Y_s and C = B/ln(r_L/r_0)
+#: of the initial quasi-steady profile from that backend's saturation at 360 K)
+BACKENDS = {"table": ("parameters.Ys=0.89319", "parameters.C=2.441"),
+            "coolprop": ("materials.backend=coolprop", "parameters.Ys=0.89456", "parameters.C=2.455"),
+            "cantera": ("materials.backend=cantera", "materials.fallback=table", "parameters.Ys=0.89440",
+                        "parameters.C=2.454")}
 #: the cost comparison: the evaporating drop with and without its evaporation physics
 COST = {"with evaporation": (), "without (heat only)": ("physics.phase_change.enabled=false",
                                                         "physics.species.enabled=false",
@@ -120,6 +126,25 @@ def static_section(reuse: bool) -> tuple[list[str], dict]:
                 if "series/static_drop" in fh:
                     g = fh["series/static_drop"]
                     curves[per] = {k: g[k][()] for k in g}
+    lines += ["", "Each backend that has n-heptane, 6 per r_0 (its own Y_s, rho_g and reference K):", "",
+              "| backend | Y_s | K [m^2/s] | (r_s/r_0)^2 error | time to 0.5 | wall [s] |", "|---|---|---|---|---|---|"]
+    times = {}
+    for name, sets in BACKENDS.items():
+        s = run("static_drop.yaml", WORK / f"static_{name}", sets, reuse) if name != "table" else \
+            run("static_drop.yaml", WORK / "static_nx36", ("resolution.nx=36",), True)
+        m = s.get("metrics", {})
+        if "r2_error" not in m:
+            lines.append(f"| {name} | {s.get('status')} | | | | |")
+            continue
+        tu = m.get("t_until_error", {})
+        times[name] = tu.get("value")
+        lines.append(f"| {name} | {m.get('Y_s', {}).get('value', float('nan')):.4f} | "
+                     f"{m['evaporation_constant_K']['value']:.4g} | {100 * m['r2_error']['error']:.1f} % | "
+                     f"{tu.get('value', float('nan')) * 1e3:.2f} ms ({100 * tu.get('error', float('nan')):.1f} %) | {s['wall_s']:.0f} |")
+    vals = [v for v in times.values() if v]
+    if len(vals) > 1:
+        lines += ["", f"Spread of the time to (r_s/r_0)^2 = 0.5 over the backends: "
+                      f"{100 * (max(vals) - min(vals)) / np.mean(vals):.1f} % (max - min over mean)."]
     return lines, curves
 
 

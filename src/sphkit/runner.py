@@ -184,6 +184,8 @@ def _run(plan: Plan, out: Path, quiet: bool, state: dict | None = None, callback
         if not quiet:
             print(f"sphkit: resuming at step {sim.step}, t = {sim.t:.6g} s", file=sys.stderr)
 
+    last_checkpoint = [time.perf_counter()]
+
     def save_checkpoint() -> None:
         """After a reorder (the pair list is rebuilt from the positions, as on resume)."""
         sim.reorder()
@@ -230,8 +232,10 @@ def _run(plan: Plan, out: Path, quiet: bool, state: dict | None = None, callback
                 write_xdmf(out / "result.xdmf", "result.h5", result.snapshots, sim.dim)
             if pics_due.reached(sim.t):
                 picture(f"t{pics_due.done:04d}")
-            if oc.checkpoint_every and sim.step % oc.checkpoint_every == 0:
+            if (oc.checkpoint_every and sim.step % oc.checkpoint_every == 0) or \
+                    (oc.checkpoint_every_s and time.perf_counter() - last_checkpoint[0] >= oc.checkpoint_every_s):
                 save_checkpoint()
+                last_checkpoint[0] = time.perf_counter()
             progress.update(sim, guards)
             if callback is not None:
                 from .runs import ProgressInfo
