@@ -24,7 +24,7 @@ import numpy as np
 from numba import njit
 from pydantic import Field as F
 
-from sphkit.api import Field, PairTerm, PhaseProperty, Physics, PluginConfig, hookimpl
+from sphkit.api import Field, PairTerm, PhaseProperty, Physics, PluginConfig, hookimpl, w_self
 from sphkit.operators import dot_diff, dot_r
 
 
@@ -41,6 +41,11 @@ class ContinuityConfig(PluginConfig):
     sound_speed_factor: float = F(10.0, ge=1.0, le=100.0,
                                   description="auto sound speed c = factor x reference speed")
     eta: float = F(0.01, gt=0.0, le=0.1, description="regulariser eta / h^2")
+    summation: Literal["auto"] | list[str] = F(
+        "auto", description="phases whose density is the number-density summation rho_a = m_a sum_b W_ab "
+                            "(Hu & Adams 2006) instead of the integrated continuity; auto: the gases an "
+                            "evaporating liquid feeds (D_vapour > 0 next to a phase with h_v > 0, a body "
+                            "sets a temperature), whose particles gain mass; [] for none")
     sound_speed_rule: Literal["common_speed", "common_stiffness"] = F(
         "common_stiffness", description="auto sound speeds: common_speed, c = factor U_ref in every phase; "
                                     "common_stiffness, c_k = sqrt(B / rho_k) with B = rho_heavy (factor U_ref)^2")
@@ -50,6 +55,20 @@ class ContinuityConfig(PluginConfig):
 def equation_of_state(a, rho, phase, c, rho0, p_r, p):
     k = phase[a]
     p[a] = c[k] * c[k] * (rho[a] - rho0[k]) + p_r[k]
+
+
+@njit(inline="always")
+def number_density(a, b, w, phase, summed):
+    if summed[phase[a]]:
+        return w, 0.0
+    return 0.0, 0.0
+
+
+@njit(inline="always")
+def summation_density(a, acc, m, rho, phase, summed, w0):
+    """rho_a = m_a (W_0 + sum_b W_ab) where the phase's density is summed."""
+    if summed[phase[a]]:
+        rho[a] = m[a] * (w0 + acc[0])
 
 
 @njit(inline="always")
@@ -160,6 +179,28 @@ class Continuity(Physics):
         return {name: float(props["p_background"]) if props.get("p_background") is not None else auto
                 for name, props in scene.phases.items()}
 
+    def summed_phases(self, scene) -> list[str]:
+        """Phases with the summation density: given, or (auto) the gases an evaporating liquid
+        feeds. Their particles gain mass at the interface; with the integrated density the
+        volumes m/rho drift from the particle arrangement (static drop, 6 per r_0: the Shepard
+        sum sum_b V_b W_ab of the gas next to the drop fell to 0.84 in 30 us and 0.57 in 100 us),
+        and the volume form of the pressure force then pushes with p grad(sum V W) against the
+        pressure gradient (Hu & Adams force at r = 1.5 r_0: -2e3 m/s^2 where -grad p/rho is
+        +2.5e5): the outflow stalls and the gas compresses. The summation keeps V = 1/sum W."""
+        chosen = self.config.summation
+        if chosen != "auto":
+            unknown = [p for p in chosen if p not in scene.phases]
+            if unknown:
+                raise ValueError(f"physics.continuity.summation: {unknown} are not phases of the case")
+            return list(chosen)
+        fluid = scene.fluid_phases
+        T = scene.values("T")  # evaporation needs a temperature (phase_change.evaporation_roles)
+        if T is None or np.all(np.isnan(T)):
+            return []
+        feeds = any((scene.phases[p].get("h_v") or 0.0) > 0 and not (scene.phases[p].get("D_vapour") or 0.0) > 0
+                    for p in fluid)
+        return [p for p in fluid if feeds and (scene.phases[p].get("D_vapour") or 0.0) > 0]
+
     def resolved_form(self, scene) -> str:
         if self.config.form == "auto":
             return "volume" if len(scene.fluid_phases) > 1 else "mass"
@@ -169,7 +210,8 @@ class Continuity(Physics):
         u_ref = self.reference_speed(scene)
         cs = ", ".join(f"{k} {v:.4g} m/s" for k, v in self.sound_speeds(scene).items())
         pb = ", ".join(f"{k} {v:.4g} Pa" for k, v in self.background_pressures(scene).items())
-        return [f"sound speed: {cs} (reference speed {u_ref:.3g} m/s, "
+        summed = self.summed_phases(scene)
+        return ([f"summation density (rho = m sum W) in: {', '.join(summed)}"] if summed else []) + [f"sound speed: {cs} (reference speed {u_ref:.3g} m/s, "
                 f"factor {self.config.sound_speed_factor:g}, unless set per phase)",
                 f"background pressure: {pb} (unless set per phase: {BACKGROUND_FACTOR:g} rho_heavy U_ref^2 "
                 "where a liquid with surface tension meets another fluid phase, else 0)"]
@@ -197,7 +239,12 @@ class Continuity(Physics):
 
     def pair_terms(self, scene):
         volume = self.resolved_form(scene) == "volume"
-        terms = [
+        terms = []
+        if self.summed_phases(scene):
+            terms.append(PairTerm("summation_density", "fluid-any", pair=number_density, sums=2,
+                                  finish=summation_density, writes=("rho",), hook="prepare",
+                                  args=("summed", "w0")))
+        terms += [
             PairTerm("equation_of_state", "fluid", finish=equation_of_state, writes=("p",),
                      hook="prepare"),
             PairTerm("divergence", "fluid-fluid", into=("rate:rho",),
@@ -212,7 +259,11 @@ class Continuity(Physics):
         return terms
 
     def pair_args(self, sim):
-        return {"delta": self.config.delta, "eta2": self.config.eta * sim.h ** 2, "g": sim.gravity}
+        names = list(sim.phases.names)
+        summed = set(self.summed_phases(sim.scene))
+        return {"summed": np.array([n in summed for n in names], dtype=np.bool_),
+                "w0": w_self(sim.kernel, sim.dim, sim.h),
+                "delta": self.config.delta, "eta2": self.config.eta * sim.h ** 2, "g": sim.gravity}
 
     def dt_limit(self, sim):
         return 0.25 * sim.h / (float(np.max(sim.phases["c"])) + sim.max_speed)

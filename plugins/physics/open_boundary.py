@@ -143,6 +143,16 @@ class OpenBoundary(Physics):
             P.rate("rho")[inside] = 0.0
 
     def prepare(self, sim):
+        """Before every evaluation: the held values, and in an outlet rho_0 and p_r (after the
+        generated passes: a summation density, physics.continuity.summation, would otherwise
+        give the buffer the density of its arrangement; particles leaving through the
+        domain's sides thin it, and a thinned buffer at p < p_r drained the gas: measured)."""
+        if self.config.outlet:
+            P = sim.particles
+            inside = self._region(sim)
+            k = P["phase"][inside]
+            P["rho"][inside] = sim.phases["rho0"][k]
+            P["p"][inside] = sim.phases["p_r"][k]
         self._hold(sim, mirrored=self.config.mirrored)
 
     def after_step(self, sim):
