@@ -14,7 +14,8 @@ rho_0,a V_w (mass form) or the volume rho_0,a V_w / rho_w,a (volume form), with 
 geometric volume and rho_w,a the density of a's phase at the wall's pressure (both from the
 walls plugin), so relabelling a wall changes nothing.
 
-Provides the per-phase constants `c` (sound speed) and `p_r` (background pressure).
+Provides the per-phase constants `c` (sound speed), `p_r` (background pressure) and `fed` (1 for
+the phases with the summation density: the gases an evaporating liquid feeds).
 """
 from __future__ import annotations
 
@@ -58,26 +59,41 @@ def equation_of_state(a, rho, phase, c, rho0, p_r, p):
 
 
 @njit(inline="always")
-def number_density(a, b, w, phase, summed):
+def phase_density_sums(a, b, w, m, rho, phase, summed):
+    """(sum over a's phase of m_b W_ab, sum over the other phases of V_b W_ab)."""
     if summed[phase[a]]:
-        return w, 0.0
+        if phase[b] == phase[a]:
+            return m[b] * w, 0.0
+        return 0.0, m[b] / rho[b] * w
     return 0.0, 0.0
 
 
 @njit(inline="always")
 def summation_density(a, acc, m, rho, phase, summed, w0):
-    """rho_a = m_a (W_0 + sum_b W_ab) where the phase's density is summed."""
+    """rho_a = (m_a W_0 + sum_same m_b W_ab) / (1 - sum_other V_b W_ab): the mass summation
+    of a's phase over the part of the kernel it fills (the rest, the other phases' volume,
+    taken at a's density). The floor 0.25 keeps a gas particle inside a liquid finite."""
     if summed[phase[a]]:
-        rho[a] = m[a] * (w0 + acc[0])
+        rho[a] = (m[a] * w0 + acc[0]) / max(1.0 - acc[1], 0.25)
 
 
 @njit(inline="always")
-def mass_divergence(a, b, f, rx, ry, rz, dim, u, m):
+def mass_divergence(a, b, f, rx, ry, rz, dim, u, m, phase, summed):
+    if summed[phase[b]] and not summed[phase[a]]:
+        return 0.0
     return m[b] * dot_diff(u, a, b, rx, ry, rz, dim) * f
 
 
 @njit(inline="always")
-def volume_divergence(a, b, f, rx, ry, rz, dim, u, m, rho):
+def volume_divergence(a, b, f, rx, ry, rz, dim, u, m, rho, phase, summed):
+    """rho_a sum_b V_b u_ab.grad_a W_ab; a particle with the integrated density does not count
+    the neighbours of a summed phase (the gas an evaporating liquid feeds): across the
+    interface the normal velocity jumps by the Stefan flow, m''(1/rho_g - 1/rho_l), and
+    counted as the liquid's own divergence it expanded the liquid while its particles
+    converged (static drop, 6 per r_0: the outer liquid ring moved in from 0.95 to 0.875 r_0
+    in 100 us at a constant density, its Shepard sum 1.15, and gas entered the drop)."""
+    if summed[phase[b]] and not summed[phase[a]]:
+        return 0.0
     return rho[a] * m[b] / rho[b] * dot_diff(u, a, b, rx, ry, rz, dim) * f
 
 
@@ -109,7 +125,7 @@ class Continuity(Physics):
     stage = "density"
     summary = "density from the continuity equation; pressure from p = c^2 (rho - rho_r) + p_r"
     Config = ContinuityConfig
-    provides = ("c", "p_r")
+    provides = ("c", "p_r", "fed")
     phase_properties = {
         "sound_speed": PhaseProperty(None, "artificial sound speed c [m/s]; default: auto", ge=0.0),
         "p_background": PhaseProperty(None, "background pressure p_r [Pa]; default: "
@@ -225,6 +241,8 @@ class Continuity(Physics):
         sim.phases["c"] = [cs[p] for p in sim.phases.names]
         pb = self.background_pressures(sim.scene)
         sim.phases["p_r"] = [pb[p] for p in sim.phases.names]
+        summed = set(self.summed_phases(sim.scene))  # 1: a gas an evaporating liquid feeds
+        sim.phases["fed"] = [1.0 if p in summed else 0.0 for p in sim.phases.names]
         P = sim.particles
         p0 = sim.scene.values("p")
         if p0 is not None:  # bodies gave an initial pressure: start at the matching density
@@ -241,14 +259,14 @@ class Continuity(Physics):
         volume = self.resolved_form(scene) == "volume"
         terms = []
         if self.summed_phases(scene):
-            terms.append(PairTerm("summation_density", "fluid-any", pair=number_density, sums=2,
+            terms.append(PairTerm("summation_density", "fluid-fluid", pair=phase_density_sums, sums=2,
                                   finish=summation_density, writes=("rho",), hook="prepare",
                                   args=("summed", "w0")))
         terms += [
             PairTerm("equation_of_state", "fluid", finish=equation_of_state, writes=("p",),
                      hook="prepare"),
             PairTerm("divergence", "fluid-fluid", into=("rate:rho",),
-                     pair=volume_divergence if volume else mass_divergence),
+                     pair=volume_divergence if volume else mass_divergence, args=("summed",)),
         ]
         if self.config.delta > 0:
             terms.append(PairTerm("delta_sph", "same-phase", pair=delta_sph, into=("rate:rho",),

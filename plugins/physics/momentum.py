@@ -123,7 +123,15 @@ def single_phase_wall(a, b, r, f, rx, ry, rz, dim, h, u, u_bc, m, rho, p, phase,
 
 
 @njit(inline="always")
-def hu_adams(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, alpha, eta2, p_int):
+def hu_adams(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, alpha, eta2, p_int):
+    """No viscous term across an evaporating interface (one side a gas the liquid feeds,
+    continuity's `fed`): the normal velocity jumps by the Stefan flow there, and taken as a
+    velocity difference it dragged the liquid's surface particles out into the gas (static
+    drop, 6 per r_0: 17 of 112 liquid particles beyond 1.15 r_0 at 1 ms, moving out at
+    0.06-0.11 m/s; the drop broke up and the run failed at 2-3 ms). Keeping only the part of
+    u_ab normal to r_ab still dragged them (irregular pairs: 8 dx out at 1.4 ms, against 4 dx
+    with the full term); without the term none escape (1 ms). Limitation: no shear coupling
+    of the phases there (a drop in a cross flow would need the Stefan jump taken out of u_ab)."""
     ka, kb = phase[a], phase[b]
     va = m[a] / rho[a]
     vb = m[b] / rho[b]
@@ -137,7 +145,10 @@ def hu_adams(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, alpha, 
     mab = mu[ka] + mu[kb]
     eta_ab = 2.0 * mu[ka] * mu[kb] / mab if mab > 0.0 else 0.0
     fp = -(vv / m[a] * pab + m[b] * pi_ab) * f
-    return accelerations(fp, vv / m[a] * eta_ab * f, a, b, rx, ry, rz, dim, u, u)
+    visc = vv / m[a] * eta_ab * f
+    if fed[ka] != fed[kb]:  # no viscous coupling across an evaporating interface
+        visc = 0.0
+    return accelerations(fp, visc, a, b, rx, ry, rz, dim, u, u)
 
 
 @njit(inline="always")
