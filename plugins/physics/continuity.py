@@ -209,8 +209,14 @@ class Continuity(Physics):
             if unknown:
                 raise ValueError(f"physics.continuity.summation: {unknown} are not phases of the case")
             return list(chosen)
+        return self.fed_gases(scene)
+
+    @staticmethod
+    def fed_gases(scene) -> list[str]:
+        """The gases an evaporating liquid feeds: D_vapour > 0 next to a fluid phase with h_v > 0
+        (and no D_vapour), where a body sets a temperature (phase_change.evaporation_roles)."""
         fluid = scene.fluid_phases
-        T = scene.values("T")  # evaporation needs a temperature (phase_change.evaporation_roles)
+        T = scene.values("T")
         if T is None or np.all(np.isnan(T)):
             return []
         feeds = any((scene.phases[p].get("h_v") or 0.0) > 0 and not (scene.phases[p].get("D_vapour") or 0.0) > 0
@@ -241,8 +247,8 @@ class Continuity(Physics):
         sim.phases["c"] = [cs[p] for p in sim.phases.names]
         pb = self.background_pressures(sim.scene)
         sim.phases["p_r"] = [pb[p] for p in sim.phases.names]
-        summed = set(self.summed_phases(sim.scene))  # 1: a gas an evaporating liquid feeds
-        sim.phases["fed"] = [1.0 if p in summed else 0.0 for p in sim.phases.names]
+        fed = set(self.fed_gases(sim.scene))  # 1: a gas an evaporating liquid feeds
+        sim.phases["fed"] = [1.0 if p in fed else 0.0 for p in sim.phases.names]
         P = sim.particles
         p0 = sim.scene.values("p")
         if p0 is not None:  # bodies gave an initial pressure: start at the matching density
