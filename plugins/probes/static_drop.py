@@ -115,6 +115,8 @@ class StaticDrop(Physics):
             "r2_error": {"value": float(s[sel][-1]), "reference": float(ref[sel][-1]), "error": err,
                          "tolerance": self.config.tolerance},
             "evaporation_constant_K": {"value": K, "reference": None, "error": None, "tolerance": None},
+            "Y_s": {"value": float(np.mean(np.array(self.samples).T[2])), "reference": None, "error": None,
+                    "tolerance": None},
         }
         reached = np.nonzero(s <= self.config.until)[0]
         t_law = float(np.interp(self.config.until, ref[::-1], t[::-1])) if ref[-1] <= self.config.until else None
