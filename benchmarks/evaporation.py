@@ -39,10 +39,10 @@ STEFAN = {
 STATIC = [(36, 6.0), (48, 8.0)]
 #: the static drop at 6 per r_0 with each backend that has n-heptane (Y_s and C = B/ln(r_L/r_0)
 #: of the initial quasi-steady profile from that backend's saturation at 360 K)
-BACKENDS = {"table": ("parameters.Ys=0.89319", "parameters.C=2.441"),
+BACKENDS = {"table": ("resolution.nx=36",),  # the 6-per-r_0 run of the resolution study
             "coolprop": ("materials.backend=coolprop", "parameters.Ys=0.89456", "parameters.C=2.455"),
-            "cantera": ("materials.backend=cantera", "materials.fallback=table", "parameters.Ys=0.89440",
-                        "parameters.C=2.454")}
+            "cantera": ("materials.backend=cantera", "materials.fallback=table",
+                        "parameters.Ys=0.89440", "parameters.C=2.454")}
 #: the cost comparison: the evaporating drop with and without its evaporation physics
 COST = {"with evaporation": (), "without (heat only)": ("physics.phase_change.enabled=false",
                                                         "physics.species.enabled=false",
@@ -118,7 +118,8 @@ def static_section(reuse: bool) -> tuple[list[str], dict]:
         m = s.get("metrics", {})
         r2 = m.get("r2_error", {})
         tu = m.get("t_until_error", {})
-        lines.append(f"| {per:.0f} | {s['status']} | {100 * r2.get('error', float('nan')):.1f} % | "
+        status = s["status"] if r2 else f"{s['status']}; within 3 % to {within_law(WORK / f'static_nx{n}')}"
+        lines.append(f"| {per:.0f} | {status} | {100 * r2.get('error', float('nan')):.1f} % | "
                      f"{100 * tu.get('error', float('nan')):.1f} % | {s.get('steps', '')} | {s.get('wall_s', float('nan')):.0f} |")
         h5 = WORK / f"static_nx{n}" / "result.h5"
         if h5.exists():
@@ -130,11 +131,12 @@ def static_section(reuse: bool) -> tuple[list[str], dict]:
               "| backend | Y_s | K [m^2/s] | (r_s/r_0)^2 error | time to 0.5 | wall [s] |", "|---|---|---|---|---|---|"]
     times = {}
     for name, sets in BACKENDS.items():
-        s = run("static_drop.yaml", WORK / f"static_{name}", sets, reuse) if name != "table" else \
-            run("static_drop.yaml", WORK / "static_nx36", ("resolution.nx=36",), True)
+        out = WORK / ("static_nx36" if name == "table" else f"static_{name}")
+        s = run("static_drop.yaml", out, sets, reuse or name == "table")
         m = s.get("metrics", {})
         if "r2_error" not in m:
-            lines.append(f"| {name} | {s.get('status')} | | | | |")
+            early = within_law(out)
+            lines.append(f"| {name} | {s.get('status')}: {s.get('message', '')[:60]} | | within 3 % to {early} | | |")
             continue
         tu = m.get("t_until_error", {})
         times[name] = tu.get("value")
@@ -146,6 +148,27 @@ def static_section(reuse: bool) -> tuple[list[str], dict]:
         lines += ["", f"Spread of the time to (r_s/r_0)^2 = 0.5 over the backends: "
                       f"{100 * (max(vals) - min(vals)) / np.mean(vals):.1f} % (max - min over mean)."]
     return lines, curves
+
+
+def within_law(out: Path) -> str:
+    """Until when a run that did not finish stayed within 3 % of the law (rho_g = rho_0)."""
+    import yaml  # noqa: F401
+    sys.path.insert(0, str(ROOT / "plugins"))
+    from probes.static_drop import law_s
+    try:
+        with h5py.File(out / "result.h5") as f:
+            t, r2 = f["series/static_drop/t"][()], f["series/static_drop/r2_sim"][()]
+            case = json.loads(f.attrs["case"])
+            last = f["snapshots"][sorted(f["snapshots"])[-1]]
+            liquid = (last["phase"][()] == 0) & (last["mobile"][()] == 1)
+            Y_s = float(last["Y_s"][()][liquid].mean())
+    except (OSError, KeyError):
+        return "-"
+    K = case["phases"]["gas"]["rho0"] * case["phases"]["gas"]["D_vapour"] / case["phases"]["liquid"]["rho0"] \
+        * math.log(1.0 / (1.0 - Y_s))
+    err = np.abs(r2 / law_s(4 * K * t / 5e-5 ** 2, 2.5) - 1.0)
+    bad = t[err > 0.03]
+    return f"{1e3 * (bad[0] if bad.size else t[-1]):.1f} ms (ran to {1e3 * t[-1]:.1f} ms)"
 
 
 def cost_section(reuse: bool) -> tuple[list[str], dict]:

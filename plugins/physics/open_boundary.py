@@ -123,15 +123,12 @@ class OpenBoundary(Physics):
         self._hold(sim)
 
     def _region(self, sim) -> np.ndarray:
-        """Fluid particles in the region, evaluated once per state (positions change only
-        with the simulated time, or when particles are added or removed)."""
+        """Fluid particles in the region, from the current positions (not cached: a reorder
+        permutes the arrays in place at the same time and count; a cached mask applied the
+        held values to other particles and put NaN into a drop's temperature)."""
         P = sim.particles
-        key = (sim.t, P.n, id(P["x"]))
-        if key != getattr(self, "_region_key", None):
-            self._region_mask = (P["mobile"] == 1) & (evaluate(self.config.where, P["x"], self.params,
-                                                               "physics.open_boundary.where") != 0)
-            self._region_key = key
-        return self._region_mask
+        return (P["mobile"] == 1) & (evaluate(self.config.where, P["x"], self.params,
+                                              "physics.open_boundary.where") != 0)
 
     def _hold(self, sim, mirrored: bool = False) -> None:
         if not self.config.hold:
