@@ -157,3 +157,16 @@ def test_a_temperature_makes_the_drop_evaporate(case_raw):
     assert on["phase_change"] and on["species"] and on["split_merge"]
     fields = {f.name: f for f in plan.fields}
     assert fields["m"].integrated and "Y_s" in fields
+
+
+def test_evaporating_drop_in_hot_gas_runs(tmp_path):
+    """Heat, latent heat, surface tension, splitting and the outlet together, 320 steps through
+    reorders (a stale region mask once put NaN into the drop's temperature here)."""
+    res = run_case_file("evaporating_drop.yaml", tmp_path / "drop", "resolution.nx=24", "time.t_end=1e-5",
+                        "output.snapshots=1")
+    P, m = res.sim.particles, res.metrics
+    assert res.summary["status"] == "completed" and res.summary["steps"] > 250
+    assert np.isfinite(P["T"]).all() and np.isfinite(P["u"]).all()
+    liquid = (P["phase"] == 0) & (P["mobile"] == 1)
+    assert 299.0 < P["T"][liquid].min() and P["T"][liquid].max() < 600.0
+    assert m["mass_conservation"]["error"] < 1e-13 and m["evaporated_fraction"]["value"] > 0
