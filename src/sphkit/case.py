@@ -84,8 +84,7 @@ class Output(Strict):
     checkpoint_every: int | None = Field(1000, ge=1, description="steps between checkpoints (DIR/checkpoint.pkl, "
                                                                  "for sphkit run --resume DIR); null: none")
     checkpoint_every_s: float | None = Field(None, gt=0, description="also a checkpoint when this many wall-clock "
-                                                                      "seconds passed since the last (a resumed run then "
-                                                                      "matches an uninterrupted one to round-off, not bit for bit)")
+                                                                      "seconds passed since the last")
 
 
 class Body(Strict):

@@ -6,10 +6,11 @@ samples, split/merge counts, ...) and the driver's (snapshot schedule, guards). 
 to a temporary file in the same directory, flushed, fsync'ed and renamed over the previous
 one, so a kill at any moment leaves the last complete checkpoint.
 
-Determinism: a checkpoint is taken right after a particle reorder, which rebuilds the pair
-list from the positions; a resumed run rebuilds it from the same positions, so its pair sums
-run in the same order and, the loops being per-particle gathers, it reproduces the
-uninterrupted run bit for bit (tested with kill -9 at random moments).
+Determinism: a checkpoint is taken right after one of the core's own particle reorders (the
+driver waits for it), which rebuild the pair list from the positions; a resumed run rebuilds it
+from the same positions, so its pair sums run in the same order and, the loops being
+per-particle gathers, it reproduces the uninterrupted run bit for bit (tested with kill -9 at
+random moments), and a run with checkpoints is the run without them.
 """
 from __future__ import annotations
 

@@ -185,19 +185,20 @@ def _run(plan: Plan, out: Path, quiet: bool, state: dict | None = None, callback
             print(f"sphkit: resuming at step {sim.step}, t = {sim.t:.6g} s", file=sys.stderr)
 
     last_checkpoint = [time.perf_counter()]
+    due = [0]  # the step at which a checkpoint fell due (0: none due)
+    FORCE_AFTER = 2000  # steps a due checkpoint waits for a natural reorder before forcing one
 
     def save_checkpoint() -> None:
-        """After a reorder (the pair list is rebuilt from the positions, as on resume)."""
-        sim.reorder()
-        sim._last_reorder = sim.step
+        """At a reorder (the pair list is then rebuilt from the positions, as on resume), so a
+        checkpoint never changes the run: one that falls due waits for the core's next reorder
+        (sim.after_reorder), or forces one after FORCE_AFTER steps (a flow at rest rebuilds never)."""
         driver = {"snapshots_done": snaps.done, "pictures_done": pics_due.done, "dt_first": dt_first,
                   "guards": {k: v for k, v in vars(guards).items() if k != "stream"}}
         checkpoint.save(out / checkpoint.NAME, sim, case_json(case), driver)
+        last_checkpoint[0] = time.perf_counter()
+        due[0] = 0
 
-    def picture(tag: str) -> None:
-        pics.mkdir(exist_ok=True)
-        snapshot(pics / f"{tag}.png", sim.particles, sim.phases.names, sim.t, oc.color_by,
-                 sim.dx, title=case.name)
+    sim.after_reorder = lambda: save_checkpoint() if due[0] else None
 
     if state is None:
         result.write(sim.particles, sim.t, sim.step)
@@ -232,10 +233,13 @@ def _run(plan: Plan, out: Path, quiet: bool, state: dict | None = None, callback
                 write_xdmf(out / "result.xdmf", "result.h5", result.snapshots, sim.dim)
             if pics_due.reached(sim.t):
                 picture(f"t{pics_due.done:04d}")
-            if (oc.checkpoint_every and sim.step % oc.checkpoint_every == 0) or \
-                    (oc.checkpoint_every_s and time.perf_counter() - last_checkpoint[0] >= oc.checkpoint_every_s):
+            if not due[0] and ((oc.checkpoint_every and sim.step % oc.checkpoint_every == 0) or
+                               (oc.checkpoint_every_s and time.perf_counter() - last_checkpoint[0] >= oc.checkpoint_every_s)):
+                due[0] = sim.step
+            if due[0] and sim.step - due[0] >= FORCE_AFTER:
+                sim.reorder()
+                sim._last_reorder = sim.step
                 save_checkpoint()
-                last_checkpoint[0] = time.perf_counter()
             progress.update(sim, guards)
             if callback is not None:
                 from .runs import ProgressInfo

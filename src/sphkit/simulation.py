@@ -107,6 +107,7 @@ class Simulation:
         self.max_speed = scene.max_speed
         self.dt_limits: dict[str, float] = {}
         self.reorder_every = 20  # steps between reorders, at the next rebuild
+        self.after_reorder = None  # called right after a reorder (the driver's checkpoints)
         self._last_reorder = 0
 
     def _grid(self, radius: float) -> Grid:
@@ -235,6 +236,8 @@ class Simulation:
             if stale:
                 self.reorder()
                 self._last_reorder = self.step
+                if self.after_reorder is not None:  # a driver's hook: a checkpoint waits for this
+                    self.after_reorder()
         self.integrator.begin_step(self)
         self.dt_stable = self.time_step()
         dt = min(self.dt_stable, t_stop - self.t)
