@@ -200,6 +200,11 @@ def _run(plan: Plan, out: Path, quiet: bool, state: dict | None = None, callback
 
     sim.after_reorder = lambda: save_checkpoint() if due[0] else None
 
+    def picture(tag: str) -> None:
+        pics.mkdir(exist_ok=True)
+        snapshot(pics / f"{tag}.png", sim.particles, sim.phases.names, sim.t, oc.color_by,
+                 sim.dx, title=case.name)
+
     if state is None:
         result.write(sim.particles, sim.t, sim.step)
         write_xdmf(out / "result.xdmf", "result.h5", result.snapshots, sim.dim)
