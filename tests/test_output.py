@@ -179,3 +179,28 @@ def test_sound_speed_from_the_fall_and_a_mach_warning(tmp_path):
     guards = run_raw(raw, tmp_path / "fall").summary["guards"]
     assert guards["max_mach"] > 0.3  # about sqrt(2 g 0.06) / 3 = 0.36 at the floor
     assert any("Mach number" in w for w in guards["warnings"])
+
+
+def test_a_particle_inside_a_wall_is_counted():
+    """A fluid particle pushed into the floor (a wall inside the domain's bounds) is reported;
+    the particles at rest above it are not (a false positive would flag every wall case)."""
+    import numpy as np
+    from conftest import case_from, still_water
+    from sphkit.guards import Guards
+    from sphkit.simulation import Simulation
+    sim = Simulation(case_from(still_water(12)))
+    sim.setup()
+    guards = Guards.for_case(sim.case, stream=None)
+    sim.evaluate()
+    guards.check(sim)
+    assert guards.in_walls == 0
+    P = sim.particles
+    fluid = np.flatnonzero(P["mobile"] == 1)
+    wall = np.flatnonzero(P["mobile"] == 0)
+    a = fluid[np.argmin(P["x"][fluid, 1])]
+    below = wall[np.argmin(np.linalg.norm(P["x"][wall] - P["x"][a], axis=1))]
+    P["x"][a] = P["x"][below] + 0.2 * sim.dx  # into the wall's lattice
+    sim.evaluate()
+    guards.check(sim)
+    assert guards.in_walls == 1 and guards.summary()["fluid_in_walls_max"] == 1
+    assert any("crossed a wall" in w for w in guards.warnings)

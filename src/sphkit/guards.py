@@ -4,7 +4,8 @@ After every step the core measures, over the fluid, the largest density deviatio
 |rho/rho_0 - 1| (a weakly compressible run should stay near 1 %; above `DENSITY_WARN` the
 sound speed is too low for the flow: the water-box test case reached 10 %), and counts fluid
 particles outside the domain on its non-periodic axes (splashed out of a container, or through
-a wall), and the largest Mach number |u|/c of a fluid particle against its phase's sound speed
+a wall) and fluid particles inside a wall (nearer than 0.5 dx to a wall particle: also walls
+inside the domain), and the largest Mach number |u|/c of a fluid particle against its phase's sound speed
 (above sqrt(DENSITY_WARN) = 0.17 the density varies by about Ma^2 > 3 %). All go into
 summary.json (`guards`), the first two into the progress line, with a warning printed once
 when a level is crossed.
@@ -50,6 +51,26 @@ def measure(rho, phase, mobile, rho0, x, lo, hi, bounded, u, c):
     return dev, out, np.sqrt(mach2)
 
 
+#: a fluid particle closer than this (in dx) to a wall particle is inside the wall: the first
+#: fluid layer sits a whole dx from the first wall layer's centres
+WALL_DEPTH = 0.5
+
+
+@njit(cache=True)
+def inside_walls(offsets, idx, r, mobile, depth):
+    """Fluid particles with a wall particle nearer than `depth`: they have crossed a wall
+    surface (also a wall inside the domain, which the outside count cannot see)."""
+    count = 0
+    for a in range(mobile.size):
+        if not mobile[a]:
+            continue
+        for k in range(offsets[a], offsets[a + 1]):
+            if not mobile[idx[k]] and r[k] < depth:
+                count += 1
+                break
+    return count
+
+
 @dataclass
 class Guards:
     lo: np.ndarray
@@ -61,6 +82,8 @@ class Guards:
     outside: int = 0
     max_outside: int = 0
     max_mach: float = 0.0
+    in_walls: int = 0
+    max_in_walls: int = 0
     warnings: list[str] = field(default_factory=list)
 
     @classmethod
@@ -93,6 +116,14 @@ class Guards:
             if self.max_outside == 0:
                 self._warn(f"{out} fluid particle(s) left the domain at step {sim.step} (t = {sim.t:.4g} s)")
             self.max_outside = out
+        if sim.scene.n_wall and sim.nbrs.offsets is not None and sim.nbrs.offsets.size == P.n + 1:
+            nb = sim.nbrs
+            self.in_walls = inside_walls(nb.offsets, nb.idx, nb.r, P["mobile"], WALL_DEPTH * sim.dx)
+            if self.in_walls > self.max_in_walls:
+                if self.max_in_walls == 0:
+                    self._warn(f"{self.in_walls} fluid particle(s) crossed a wall at step {sim.step} "
+                               f"(t = {sim.t:.4g} s: nearer than {WALL_DEPTH:g} dx to a wall particle)")
+                self.max_in_walls = self.in_walls
 
     def _warn(self, text: str) -> None:
         self.warnings.append(text)
@@ -104,6 +135,8 @@ class Guards:
                 "density_warn_level": DENSITY_WARN,
                 "fluid_outside_domain_max": self.max_outside,
                 "fluid_outside_domain_end": self.outside,
+                "fluid_in_walls_max": self.max_in_walls,
+                "fluid_in_walls_end": self.in_walls,
                 "max_mach": self.max_mach,
                 "mach_warn_level": MACH_WARN,
                 "warnings": list(self.warnings)}
