@@ -16,6 +16,7 @@ from conftest import CASES
 
 CASE = str(CASES / "drop_in_gas_rest.yaml")
 SETS = ["--set", "resolution.nx=16", "--set", "time.t_end=2e-5", "--set", "output.checkpoint_every=25",
+        "--set", "resolution.neighbor_skin=0.02",  # frequent rebuilds: checkpoints wait for a reorder
         "--set", "output.pictures=0", "--set", "output.snapshots=4"]
 
 
