@@ -280,6 +280,9 @@ def main() -> None:
     text = ["<!-- written by benchmarks/evaporation.py: do not edit by hand -->",
             "", *st, "", *sd, "", *co, "", *dr, "![Stefan tube and static drop](evaporation_results.png)", ""]
     (DOCS / "evaporation_results.md").write_text("\n".join(text))
+    page = DOCS / "evaporation.md"  # the hand-written part, then the generated one below its rule
+    hand = page.read_text().split("\n---\n")[0] if page.exists() else "# Evaporation\n"
+    page.write_text(hand.rstrip() + "\n\n---\n\n" + "\n".join(text[1:]))
     print("\n".join(text))
 
 
