@@ -152,7 +152,6 @@ def static_section(reuse: bool) -> tuple[list[str], dict]:
 
 def within_law(out: Path) -> str:
     """Until when a run that did not finish stayed within 3 % of the law (rho_g = rho_0)."""
-    import yaml  # noqa: F401
     sys.path.insert(0, str(ROOT / "plugins"))
     from probes.static_drop import law_s
     try:

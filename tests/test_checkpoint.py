@@ -88,7 +88,10 @@ def kill_and_resume(uninterrupted, tmp_path, kills: int, seed: int) -> list[int]
 
 
 def test_killed_runs_resume_to_the_same_final_state(uninterrupted, tmp_path):
-    kill_and_resume(uninterrupted, tmp_path, kills=1, seed=12)
+    """One SIGKILL after the first checkpoint; kill_and_resume asserts the resumed final state
+    (x, u, rho, m, p), step count and summary metrics equal the uninterrupted run's."""
+    steps = kill_and_resume(uninterrupted, tmp_path, kills=1, seed=12)
+    assert len(steps) == 1 and 0 < steps[0] < json.loads((uninterrupted / "summary.json").read_text())["steps"]
 
 
 @pytest.mark.slow

@@ -1,12 +1,9 @@
 """Evaporation: the Stefan tube against the seed's flux, mass bookkeeping to round-off, the
 latent-heat sink, the boiling point, a fluid with no data file, and scenes that must not pay."""
-import copy
-
 import numpy as np
 import pytest
 
 from conftest import case_from, run_case_file, run_raw
-from sphkit.case import load_raw
 from sphkit.materials import vapour_mass_fraction
 from sphkit.simulation import Simulation
 

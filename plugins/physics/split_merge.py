@@ -267,7 +267,6 @@ class SplitMerge(Physics):
     summary = "split heavy and merge light fluid particles (mass, momentum, energy conserved)"
     Config = SplitMergeConfig
     phase_properties = {
-        "h_v": PhaseProperty(None, "latent heat of vaporisation h_v [J/kg]", ge=0.0),
         "cp": PhaseProperty(None, "specific heat capacity C_p [J/(kg K)]", ge=0.0),
     }
 

@@ -63,7 +63,6 @@ class StefanFlux(Physics):
         self.D = props[c.gas].get("D_vapour") or 0.0
         if self.D <= 0:
             raise ValueError(f"analysis.stefan_flux.gas: phase {c.gas!r} has no D_vapour")
-        P = sim.particles
         lo = np.array(sim.case.domain.lo, float)
         hi = np.array(sim.case.domain.hi, float)
         self.area = float(np.prod(np.delete(hi - lo, c.axis))) if sim.dim > 1 else 1.0
