@@ -69,6 +69,21 @@ def phase_density_sums(a, b, w, m, rho, phase, summed):
 
 
 @njit(inline="always")
+def phase_density_sums_walls(a, b, w, m, rho, phase, mobile, V_wall, summed):
+    """As `phase_density_sums`, with the walls' geometric volume as part of the kernel that
+    a's phase does not fill: without it the fed gas next to a wall lost up to 40 % of its
+    density (iso-octane drop on a 523 K wall, 16 per D: |rho/rho_0 - 1| 0.33-0.42 within 2 us
+    and gas through the floor)."""
+    if summed[phase[a]]:
+        if mobile[b] == 0:
+            return 0.0, V_wall[b] * w
+        if phase[b] == phase[a]:
+            return m[b] * w, 0.0
+        return 0.0, m[b] / rho[b] * w
+    return 0.0, 0.0
+
+
+@njit(inline="always")
 def summation_density(a, acc, m, rho, phase, summed, w0):
     """rho_a = (m_a W_0 + sum_same m_b W_ab) / (1 - sum_other V_b W_ab): the mass summation
     of a's phase over the part of the kernel it fills (the rest, the other phases' volume,
@@ -265,7 +280,9 @@ class Continuity(Physics):
         volume = self.resolved_form(scene) == "volume"
         terms = []
         if self.summed_phases(scene):
-            terms.append(PairTerm("summation_density", "fluid-fluid", pair=phase_density_sums, sums=2,
+            walls = scene.n_wall > 0
+            terms.append(PairTerm("summation_density", "fluid-any" if walls else "fluid-fluid",
+                                  pair=phase_density_sums_walls if walls else phase_density_sums, sums=2,
                                   finish=summation_density, writes=("rho",), hook="prepare",
                                   args=("summed", "w0")))
         terms += [

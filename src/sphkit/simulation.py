@@ -195,7 +195,9 @@ class Simulation:
 
         Every allocated field, core and plugin-declared, and every rate array is shrunk and
         grown together; new particles get fresh ids (returned) and the fields they are not
-        given take their declared defaults; the pair list is rebuilt at the next evaluation.
+        given take their declared defaults. The pair list is rebuilt at once, so that the
+        plugins of later stages in the same step (probes) see pairs of the resized store (a
+        probe that read the old list after a split failed on mismatched lengths).
         """
         P = self.particles
         new = dict(new or {})
@@ -206,6 +208,10 @@ class Simulation:
             self.next_id += add
         P.resize(np.asarray(keep, dtype=bool), new if add else None)
         self.nbrs.invalidate()
+        t0 = time.perf_counter()
+        self.nbrs.mobile = P["mobile"]
+        self.nbrs.update(P["x"])
+        self.timers["neighbors"] += time.perf_counter() - t0
         return ids
 
     def time_step(self) -> float:
