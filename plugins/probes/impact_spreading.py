@@ -1,9 +1,9 @@
 """Spreading of a drop that hits a wall: the wetted width and the drop's height against time.
 
-Both are read from the drop's *body*: its particles with at least `min_neighbours` particles
-of the drop within 1.5 dx, so that a stray particle or a fragment of a few (a splash, or
-liquid scattered through the gas) cannot decide a metric; those left out are counted
-(`detached_particles`, at the end and its largest value over the run).
+Both are read from the drop's *main piece*: the heaviest connected piece of its liquid (pairs
+closer than `link` dx, `liquid_clusters`), so that a stray particle or a splashed droplet
+cannot decide a metric; the drop particles outside it are counted (`detached_particles`, at
+the end and its largest value over the run).
 
     beta(t) = (x_max - x_min + dx) / D   over the drop's particles within 1.5 dx of the wall
     height(t) = (y_max - y_wall + dx/2) / D   over the drop's particles within 2 dx of its
@@ -23,10 +23,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from pydantic import Field as F
 
 from sphkit.api import Physics, PluginConfig, hookimpl
+
+from .liquid_clusters import pieces
 
 
 class ImpactSpreadingConfig(PluginConfig):
@@ -35,21 +36,27 @@ class ImpactSpreadingConfig(PluginConfig):
     speed: float | None = F(None, gt=0.0, description="impact speed U [m/s]; default: from the drop's body")
     wall_y: float = F(0.0, description="height of the wall surface [m]")
     every: int = F(20, ge=1, description="sample every this many steps")
-    min_neighbours: int = F(3, ge=0, description="drop particles within 1.5 dx that make a particle part of the body")
+    link: float = F(1.5, gt=0.0, le=2.0, description="drop particles closer than this many dx belong "
+                                                     "to the same piece")
 
 
-@njit(cache=True)
-def neighbour_counts(offsets, idx, r, sel, radius):
-    """For each selected particle, how many selected neighbours lie within `radius`, from the
-    simulation's pair list (radius must not exceed its search radius)."""
-    n = offsets.size - 1
-    counts = np.zeros(n, np.int64)
-    for a in range(n):
-        if sel[a]:
-            for k in range(offsets[a], offsets[a + 1]):
-                if sel[idx[k]] and r[k] <= radius:
-                    counts[a] += 1
-    return counts
+def drop_scale(case, phase: str, diameter: float | None = None, speed: float | None = None,
+               who: str = "the impact probe") -> tuple[float, float]:
+    """(D, U): the given values, else the drop body's diameter and speed (the last circle or
+    sphere of the phase: twice its radius, the norm of its velocity)."""
+    drops = [b for b in case.bodies if b.phase == phase and b.shape in ("circle", "sphere")]
+    body = drops[-1] if drops else None
+    D = diameter or (2.0 * body.radius if body is not None else None)
+    U = speed
+    if U is None and body is not None and body.velocity is not None:
+        try:
+            U = float(np.linalg.norm([float(v) for v in body.velocity]))
+        except (TypeError, ValueError):  # an expression: the probe needs the number
+            U = None
+    if not D or not U:
+        raise ValueError(f"{who}: no circle or sphere body of phase {phase!r} with a numeric velocity "
+                         f"gives D and U; set {who}.diameter and .speed")
+    return float(D), float(U)
 
 
 class ImpactSpreading(Physics):
@@ -63,36 +70,18 @@ class ImpactSpreading(Physics):
 
     def setup(self, sim):
         self.k = self.phase_index(sim, self.config.phase)
-        self.D, self.U = self.drop_scale(sim.case)
+        c = self.config
+        self.D, self.U = drop_scale(sim.case, c.phase, c.diameter, c.speed, who="analysis.impact_spreading")
         self.t, self.beta, self.height, self.detached = [], [], [], []
         self.calls = 0
         self._sample(sim)
-
-    def drop_scale(self, case) -> tuple[float, float]:
-        """(D, U): the probe's values where given, else the drop body's diameter and speed."""
-        c = self.config
-        drops = [b for b in case.bodies if b.phase == c.phase and b.shape in ("circle", "sphere")]
-        body = drops[-1] if drops else None
-        D = c.diameter or (2.0 * body.radius if body is not None else None)
-        U = c.speed
-        if U is None and body is not None and body.velocity is not None:
-            try:
-                U = float(np.linalg.norm([float(v) for v in body.velocity]))
-            except (TypeError, ValueError):  # an expression: the probe needs the number
-                U = None
-        if not D or not U:
-            raise ValueError(f"analysis.impact_spreading: no circle or sphere body of phase {c.phase!r} "
-                             "with a numeric velocity gives D and U; set analysis.impact_spreading.diameter "
-                             "and .speed")
-        return float(D), float(U)
 
     def _sample(self, sim):
         P, c = sim.particles, self.config
         drop = (P["phase"] == self.k) & (P["mobile"] == 1)
         nb = sim.nbrs
-        counts = neighbour_counts(nb.offsets, nb.idx, nb.r, drop, 1.5 * sim.dx)
-        body = drop & (counts >= c.min_neighbours)
-        self.detached.append(int(drop.sum() - body.sum()))
+        body = pieces(nb.offsets, nb.idx, nb.r, drop, P["m"], c.link * sim.dx).main()
+        self.detached.append(int(drop.sum() - body.size))
         x = P["x"][body]
         m = P["m"][body]
         y = x[:, 1] - c.wall_y

@@ -159,6 +159,15 @@ def build_layout(case) -> Layout:
     return Layout(x, np.concatenate(phases), np.concatenate(mobiles), np.concatenate(bodies), initial)
 
 
+def wall_temperatures(layout, fluid: np.ndarray) -> np.ndarray:
+    """The temperatures wall bodies are held at (those that set one), distinct values."""
+    T = layout.initial.get("T")
+    if T is None:
+        return np.zeros(0)
+    held = T[~fluid]
+    return np.unique(held[~np.isnan(held)])
+
+
 def _carve(body, xs, phases, mobiles, bodies, values, params, where):
     """Drop earlier particles that lie inside `body`; keep the value chunks aligned."""
     x = np.concatenate(xs)
@@ -210,7 +219,7 @@ def make_scene(case, layout: Layout) -> Scene:
         n_fluid=int(fluid.sum()), n_wall=int((~fluid).sum()), periodic=periodic,
         gravity=gravity, fall_height=fall_height(layout, fluid, gravity, case.domain, case.dx),
         max_speed=speed, fluid_extent=extent, initial=layout.initial, sections=sections,
-        t_end=case.time.t_end,
+        t_end=case.time.t_end, wall_temperatures=wall_temperatures(layout, fluid),
         phase_extent={names[k]: np.ptp(layout.x[fluid & (layout.phase == k)], axis=0) + case.dx
                       for k in np.unique(layout.phase[fluid])},
     )

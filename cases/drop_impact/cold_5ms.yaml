@@ -1,0 +1,35 @@
+# The seed's cold-wall impact at U = 5 m/s (Yang, Kong & Liu, SPHERIC 2017, reported
+# outcome: contact-splash): an iso-octane drop (D = 50 um, 20 C) in air (20 C, no vapour) hits a wall
+# held at T_w = 50 C. Heat, species and evaporation on; 2D planar, x periodic.
+# Domain 6 D wide and 3 D tall: the spread film stays 2 D from its periodic image's
+# edge and a rebound has 2 D above the drop (the impact_outcome probe reports the
+# liquid's closest approach to the lid and to the periodic edges, domain_margin, in D).
+# t_end = 3 D/U. 16 particles per D; --set resolution.dx=1.5625e-6 for 32.
+name: drop_impact_cold_5ms
+description: iso-octane drop, 5 m/s, wall at 50 C (seed outcome contact-splash)
+dimension: 2
+parameters: {D: 5e-05, U: 5.0}
+domain: {lo: [-0.00015, 0.0], hi: [0.00015, 0.00015], periodic: [true, false]}
+resolution: {dx: 3.125e-06, h_over_dx: 1.3, kernel: cubic_spline}
+materials: {pair: iso-octane/air}
+phases:
+  liquid: {p_background: 1000.0}
+  gas: {p_background: 1000.0}
+gravity: [0.0, -9.81]
+bodies:
+  - {name: air, shape: box, lo: [-0.00015, 0.0], hi: [0.00015, 0.00015], phase: gas, temperature: 293.15,
+     fields: {Y: 0.0}}
+  - {name: drop, shape: circle, center: [0.0, 3.2e-5], radius: 2.5e-5, phase: liquid,
+     velocity: [0.0, -5.0], pressure: 1752.0, temperature: 293.15}  # p_background + sigma/R
+  - {name: wall, shape: box, role: wall, lo: [-0.00015, -1.25e-5], hi: [0.00015, 0.0], temperature: 323.15}
+  - {name: lid, shape: box, role: wall, lo: [-0.00015, 0.00015], hi: [0.00015, 0.0001625]}
+physics:
+  momentum: {interface_repulsion: 0.14}
+  # integrated continuity in the gas too: the summation density of a fed gas (the static
+  # drop's choice) next to a wall sent gas particles through the floor within 2.5 us here
+  continuity: {summation: []}
+analysis:
+  impact_spreading: {phase: liquid}
+  impact_outcome: {phase: liquid}
+time: {t_end: 3e-05}
+output: {snapshots: 20, pictures: 6, color_by: T}

@@ -1,0 +1,232 @@
+"""A vapour film between a liquid and a wall above the liquid's Leidenfrost temperature.
+
+At a wall hotter than T_L a liquid never touches it: a vapour layer of a few micrometres,
+thinner than a particle spacing, carries it (the seed's 250 C wall; the seed's group added a
+film-boiling model later, SAE 2019-01-0291). Particles cannot resolve that layer, so this is a
+sub-grid model of it for a flat wall below the liquid (normal +y at `wall_y`), in 2D planar:
+
+    film thickness under a liquid particle a   delta_a = y_a - y_w - dx/2   (carried when < dx)
+    heat conducted across the film             q_a = k_v (T_w - T_B) / delta_a
+    vapour it makes at the liquid's underside  m''_a = q_a / h_v
+    lubrication pressure of a footprint        p_a = 6 mu_v m''_a (L^2 - (x_a - x_c)^2) / (rho_v delta_a^3)
+
+The last is the pressure that drives the vapour made under a footprint (centre x_c, half-width
+L: the carried particles, split where they are more than 2 dx apart) out to its edges as a
+Poiseuille flow in a layer of thickness delta (planar squeeze film). Each carried particle
+feels p_a dx / m_a away from the wall (its share of the footprint), gives the vapour it makes,
+m''_a dx per unit depth, to its gas neighbours (kernel-weighted: mass, the Stefan-flow density
+and the vapour fraction follow as in the phase change; conserved to round-off), and loses the
+wall's direct conduction: the heat that crosses the film is spent on that vapour, so the
+liquid's underside stays at its saturation temperature instead of being heated as if it wet
+the wall. Below a film of `delta_min` dx the film is counted as collapsed (the liquid touches:
+`film_collapsed`), and the pressure is that of delta_min.
+
+For orientation, iso-octane at 5 m/s on a 250 C wall (rho U^2 = 17 kPa, L = D/2): delta =
+1.6 um, half of the spacing at 16 particles per diameter. Vapour properties: k_v and mu_v in
+the config (hydrocarbon vapour near 450 K), rho_v from the ideal gas law with the liquid's
+molar mass at the film temperature (T_w + T_B)/2.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+from pydantic import Field as F
+
+from sphkit.api import Field, PairTerm, Physics, PluginConfig, hookimpl
+from sphkit.materials import P_ATM
+
+from .heat import wall_conduction
+from .phase_change import evaporation_roles
+
+R_GAS = 8.314462618
+
+
+class FilmBoilingConfig(PluginConfig):
+    T_leidenfrost: float = F(gt=0.0, description="the liquid's Leidenfrost temperature [K]: walls above it "
+                                                 "carry a vapour film (the case states its value and source)")
+    wall_y: float = F(0.0, description="height of the wall surface [m] (a flat wall below the liquid)")
+    k_vapour: float = F(0.03, gt=0.0, description="thermal conductivity of the vapour in the film [W/m/K]")
+    mu_vapour: float = F(1.0e-5, gt=0.0, description="viscosity of the vapour in the film [Pa s]")
+    delta_min: float = F(0.02, gt=0.0, lt=0.5, description="thinnest film [dx]; below it the film counts "
+                                                           "as collapsed and the pressure is held")
+    cfl: float = F(0.2, gt=0.0, le=0.5, description="dt <= cfl sqrt(m delta / (4 F)) over the carried particles")
+
+
+@njit(cache=True)
+def carried_particles(x, phase, mobile, liquid, y_w, dx):
+    """Indices of the liquid particles less than dx above the film (delta < dx), by x."""
+    n = x.shape[0]
+    sel = np.zeros(n, np.bool_)
+    for a in range(n):
+        if mobile[a] == 1 and phase[a] == liquid and x[a, 1] - y_w - 0.5 * dx < dx:
+            sel[a] = True
+    out = np.flatnonzero(sel)
+    return out[np.argsort(x[out, 0], kind="mergesort")]
+
+
+@njit(cache=True)
+def film_forces(idx, x, m, T_wall_w, T_B, h_v, k_v, mu_v, rho_v, y_w, dx, delta_min,
+                dudt, gap, mdot):
+    """Film thickness, pressure force and vapour rate of each carried particle (idx by x);
+    returns (collapsed count, smallest film [m], largest force/mass ratio for the dt limit)."""
+    n = idx.size
+    collapsed = 0
+    thinnest = 1e300
+    stiff = 0.0
+    start = 0
+    while start < n:
+        end = start + 1
+        while end < n and x[idx[end], 0] - x[idx[end - 1], 0] <= 2.0 * dx:
+            end += 1
+        lo, hi = x[idx[start], 0], x[idx[end - 1], 0]
+        xc, L = 0.5 * (lo + hi), 0.5 * (hi - lo + dx)
+        for j in range(start, end):
+            a = idx[j]
+            d = x[a, 1] - y_w - 0.5 * dx
+            if d < delta_min * dx:
+                collapsed += 1
+                d = delta_min * dx
+            thinnest = min(thinnest, d)
+            flux = k_v * (T_wall_w - T_B) / (h_v * d)  # m'' [kg/m^2/s]
+            s = x[a, 0] - xc
+            p = 6.0 * mu_v * flux * max(L * L - s * s, 0.0) / (rho_v * d * d * d)
+            force = p * dx  # per unit depth
+            dudt[a, 1] += force / m[a]
+            gap[a] = d
+            mdot[a] = flux * dx
+            stiff = max(stiff, 4.0 * force / (m[a] * d))
+        start = end
+    return collapsed, thinnest, stiff
+
+
+@njit(cache=True)
+def release_vapour(idx, mdot, offsets, nb, w, phase, gas_role, m, rho, Y, dm, drho, dY):
+    """Each carried liquid particle gives its film's vapour to its gas neighbours (kernel
+    weights): the liquid loses what the gas gains."""
+    for a in idx:
+        total = 0.0
+        for k in range(offsets[a], offsets[a + 1]):
+            if gas_role[phase[nb[k]]]:
+                total += w[k]
+        if total <= 0.0 or mdot[a] == 0.0:
+            mdot[a] = 0.0
+            continue
+        dm[a] -= mdot[a]
+        for k in range(offsets[a], offsets[a + 1]):
+            b = nb[k]
+            if gas_role[phase[b]]:
+                share = mdot[a] * w[k] / total
+                dm[b] += share
+                drho[b] += rho[b] * share / m[b]
+                dY[b] += (1.0 - Y[b]) * share / m[b]
+
+
+@njit(inline="always")
+def insulated_wall_conduction(a, b, r, f, rho, phase, T, T_couples, rho0, V_wall, rho_wall, kappa, cp,
+                              eta2, film_gap):
+    """Takes back the heat plugin's direct wall conduction from a particle the film carries."""
+    if film_gap[a] <= 0.0:
+        return 0.0
+    return -wall_conduction(a, b, r, f, rho, phase, T, T_couples, rho0, V_wall, rho_wall, kappa, cp, eta2)
+
+
+class FilmBoiling(Physics):
+    name = "film_boiling"
+    stage = "forces"
+    summary = "sub-grid vapour film under a liquid on a wall above its Leidenfrost temperature"
+    Config = FilmBoilingConfig
+    provides = ("film_carried", "film_collapsed")
+    reads = ("T_wall",)
+
+    @classmethod
+    def needed(cls, scene, config):
+        if "physics.film_boiling" not in scene.sections:
+            return False, "not requested (no physics.film_boiling section)"
+        liquid, _, why = evaporation_roles(scene)
+        if liquid is None:
+            return False, f"requested, but {why}"
+        if scene.dim != 2:
+            return False, "requested, but the film model is planar 2D only"
+        hot = float(scene.wall_temperatures.max()) if scene.wall_temperatures.size else float("nan")
+        if not hot > config.T_leidenfrost:
+            return False, (f"requested, but no wall is above the Leidenfrost temperature "
+                           f"{config.T_leidenfrost:g} K (hottest wall {hot:g} K)")
+        return True, f"a wall at {hot:g} K is above {liquid}'s Leidenfrost temperature {config.T_leidenfrost:g} K"
+
+    def fields(self, scene):
+        return [Field("film_gap", doc="thickness of the vapour film under a carried liquid particle [m] "
+                                      "(0: not carried)")]
+
+    def setup(self, sim):
+        liquid, gases, _ = evaporation_roles(sim.scene)
+        names = list(sim.phases.names)
+        self.liquid = names.index(liquid)
+        self.gas_role = np.array([n in gases for n in names], dtype=np.bool_)
+        props = sim.scene.phases[liquid]
+        self.T_B, self.h_v, M = props["T_B"], props["h_v"], props["M"]
+        P = sim.particles
+        walls = P["mobile"] == 0
+        hot = walls & (P["T_wall"] > self.config.T_leidenfrost)
+        self.T_w = float(P["T_wall"][hot].mean())
+        self.rho_v = P_ATM * M / (R_GAS * 0.5 * (self.T_w + self.T_B))
+        self.kappa = np.nan_to_num(sim.phases["kappa"])
+        self.cp = np.where(np.isnan(sim.phases["cp"]), 1.0, sim.phases["cp"])
+        self.stiff = 0.0
+        self.collapsed_max = 0
+        self.carried_max = 0
+        self.thinnest = np.inf
+        self.film_mass = 0.0
+        sim.shared["film_carried"] = 0
+        sim.shared["film_collapsed"] = 0
+
+    def pair_terms(self, scene):
+        return [PairTerm("insulated_wall", "fluid-wall", pair=insulated_wall_conduction, into=("rate:T",),
+                         args=("kappa", "cp", "eta2"))]
+
+    def pair_args(self, sim):
+        heat = getattr(sim.case.physics, "heat", None)  # the same regulariser as the term it takes back
+        return {"kappa": self.kappa, "cp": self.cp, "eta2": (heat.eta if heat is not None else 0.01) * sim.h ** 2}
+
+    def prepare(self, sim):
+        P, c = sim.particles, self.config
+        self.idx = carried_particles(P["x"], P["phase"], P["mobile"], self.liquid, c.wall_y, sim.dx)
+        P["film_gap"][:] = 0.0
+        gap = P["film_gap"]
+        d = P["x"][self.idx, 1] - c.wall_y - 0.5 * sim.dx
+        gap[self.idx] = np.maximum(d, c.delta_min * sim.dx)
+
+    def rates(self, sim):
+        P, c, nb = sim.particles, self.config, sim.nbrs
+        mdot = np.zeros(P.n)
+        collapsed, thinnest, self.stiff = film_forces(
+            self.idx, P["x"], P["m"], self.T_w, self.T_B, self.h_v, c.k_vapour, c.mu_vapour, self.rho_v,
+            c.wall_y, sim.dx, c.delta_min, P.rate("u"), P["film_gap"], mdot)
+        release_vapour(self.idx, mdot, nb.offsets, nb.idx, nb.w, P["phase"], self.gas_role, P["m"],
+                       P["rho"], P["Y"], P.rate("m"), P.rate("rho"), P.rate("Y"))
+        self.mdot_total = float(mdot.sum())
+        sim.shared["film_carried"] = int(self.idx.size)
+        sim.shared["film_collapsed"] = int(collapsed)
+        self.collapsed_max = max(self.collapsed_max, collapsed)
+        self.carried_max = max(self.carried_max, int(self.idx.size))
+        if self.idx.size:
+            self.thinnest = min(self.thinnest, thinnest)
+
+    def dt_limit(self, sim):
+        return self.config.cfl / np.sqrt(self.stiff) if self.stiff > 0.0 else None
+
+    def after_step(self, sim):
+        self.film_mass += getattr(self, "mdot_total", 0.0) * sim.dt
+
+    def diagnostics(self, sim):
+        nan = float("nan")
+
+        def metric(v):
+            return {"value": v, "reference": nan, "error": nan, "tolerance": nan}
+        return {"film_carried_max": metric(self.carried_max), "film_collapsed_max": metric(self.collapsed_max),
+                "film_thinnest_um": metric(self.thinnest * 1e6 if np.isfinite(self.thinnest) else nan),
+                "film_vapour_mass": metric(self.film_mass), "film_vapour_density": metric(self.rho_v)}
+
+
+@hookimpl
+def sphkit_physics():
+    return [FilmBoiling]

@@ -1,0 +1,147 @@
+"""The impact classifier on synthetic particle sets whose outcome is known by construction.
+
+Each set is a lattice of liquid particles (spacing dx) shaped as a cap on the wall, a drop
+lifted off it, or a body with detached pieces; the pair list comes from a k-d tree, as the
+simulation's would list every pair within its search radius.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.spatial import cKDTree
+
+from sphkit_plugins.probes.impact_outcome import ImpactOutcomeConfig, classify, measure
+from sphkit_plugins.probes.liquid_clusters import pieces
+
+DX = 1.0e-6
+D = 20 * DX
+U = 2.0
+CFG = ImpactOutcomeConfig(phase="liquid")
+
+
+def pair_list(x: np.ndarray, radius: float):
+    """CSR pair list (offsets, idx, r) of every pair closer than radius, both directions."""
+    tree = cKDTree(x)
+    rows: list[list[int]] = [[] for _ in range(len(x))]
+    for a, b in tree.query_pairs(radius):
+        rows[a].append(b)
+        rows[b].append(a)
+    offsets = np.zeros(len(x) + 1, np.int64)
+    offsets[1:] = np.cumsum([len(r) for r in rows])
+    idx = np.array([b for r in rows for b in sorted(r)], np.int64)
+    a_of = np.repeat(np.arange(len(x)), np.diff(offsets))
+    r = np.linalg.norm(x[a_of] - x[idx], axis=1) if idx.size else np.zeros(0)
+    return offsets, idx, r
+
+
+def disc(center, radius) -> np.ndarray:
+    """Lattice points (spacing DX, offset DX/2) inside a disc."""
+    n = int(radius / DX) + 2
+    g = (np.arange(-n, n) + 0.5) * DX
+    X, Y = np.meshgrid(g + center[0], g + center[1])
+    pts = np.column_stack([X.ravel(), Y.ravel()])
+    return pts[np.linalg.norm(pts - center, axis=1) < radius]
+
+
+def cap(width_d: float = 2.0, height_d: float = 0.25) -> np.ndarray:
+    """A film on the wall (y = 0): rows of particles from DX/2 up."""
+    nx, ny = int(width_d * D / DX), max(int(height_d * D / DX), 1)
+    X, Y = np.meshgrid((np.arange(nx) - nx / 2 + 0.5) * DX, (np.arange(ny) + 0.5) * DX)
+    return np.column_stack([X.ravel(), Y.ravel()])
+
+
+def state(t: float, x: np.ndarray, vy: float | np.ndarray = 0.0, m0: float | None = None):
+    """The probe's sample of liquid at x (unit masses) moving with normal velocity vy."""
+    m = np.ones(len(x))
+    u = np.zeros_like(x)
+    u[:, 1] = vy
+    offsets, idx, r = pair_list(x, 2.6 * DX)
+    parts = pieces(offsets, idx, r, np.ones(len(x), bool), m, CFG.link * DX)
+    return measure(t, x, u, m, parts, m0 if m0 is not None else m.sum(), CFG, DX, D, U)
+
+
+def falling_drop(gap_dx: float = 3.0) -> np.ndarray:
+    return disc(np.array([0.0, 0.5 * D + (0.5 + gap_dx) * DX]), 0.5 * D)
+
+
+def droplets(count: int, size: int, y: float) -> list[np.ndarray]:
+    """`count` compact droplets of `size` particles, far from each other and from the body."""
+    out = []
+    for i in range(count):
+        x0 = (3.0 + 2.0 * i) * D
+        out.append(np.column_stack([x0 + DX * (np.arange(size) % 3), y + DX * (np.arange(size) // 3)]))
+    return out
+
+
+def test_pieces_split_disjoint_sets_and_order_by_mass():
+    a, b = disc(np.zeros(2), 5 * DX), disc(np.array([30 * DX, 0.0]), 3 * DX)
+    x = np.vstack([b, a])
+    offsets, idx, r = pair_list(x, 2.6 * DX)
+    parts = pieces(offsets, idx, r, np.ones(len(x), bool), np.ones(len(x)), 1.5 * DX)
+    assert len(parts.members) == 2
+    assert parts.members[0].size == len(a) and parts.members[1].size == len(b)
+    assert set(parts.members[0]) == set(range(len(b), len(x)))
+
+
+def test_cap_on_the_wall_is_a_deposition():
+    history = [state(0.0, falling_drop(3.0), -U), state(1e-5, cap(), 0.0)]
+    outcome, numbers = classify(history, CFG)
+    assert outcome == "deposition"
+    assert numbers["family"] == "contact" and numbers["main_fraction"] == 1.0
+    assert numbers["contact_max"] >= 10  # the whole bottom row touches
+
+
+def test_a_stray_particle_does_not_splash_the_drop():
+    film = cap()
+    strays = np.array([[4 * D, 5 * D], [-4 * D, 3 * D]])  # two single particles far away
+    history = [state(0.0, falling_drop(), -U), state(1e-5, np.vstack([film, strays]))]
+    outcome, numbers = classify(history, CFG)
+    assert outcome == "deposition", numbers
+    assert numbers["fragments"] == 0 and numbers["stray_fraction"] > 0
+
+
+def test_detached_droplets_make_a_contact_splash():
+    film = cap()
+    x = np.vstack([film, *droplets(3, 6, 2 * D)])
+    outcome, numbers = classify([state(0.0, falling_drop(), -U), state(1e-5, x)], CFG)
+    assert outcome == "contact-splash"
+    assert numbers["fragments"] == 3 and 0.0 < numbers["fragment_fraction"] < 0.5
+
+
+def test_many_comparable_pieces_are_a_breakup():
+    x = np.vstack(droplets(6, 12, 0.5 * DX))  # six equal pieces lying on the wall
+    outcome, numbers = classify([state(0.0, falling_drop(), -U), state(1e-5, x)], CFG)
+    assert outcome == "contact-breakup"
+    assert numbers["main_fraction"] < 0.5
+
+
+def test_a_drop_held_off_the_wall_and_leaving_it_rebounds():
+    near = falling_drop(gap_dx=1.0)  # held one spacing above the wall: impacts, never touches
+    away = falling_drop(gap_dx=4.0)
+    history = [state(0.0, falling_drop(), -U), state(1e-5, near, 0.0), state(2e-5, away, 0.5 * U)]
+    outcome, numbers = classify(history, CFG)
+    assert outcome == "rebound"
+    assert numbers["family"] == "film" and numbers["contact_max"] == 0
+    # the same drop still falling at the end has not rebounded
+    falling = history[:2] + [state(2e-5, away, -0.5 * U)]
+    assert classify(falling, CFG)[0] == "deposition"
+
+
+def test_film_family_splash_and_breakup():
+    held = falling_drop(gap_dx=1.0)
+    splash = np.vstack([held, *droplets(2, 6, 2 * D)])
+    history = [state(0.0, falling_drop(), -U), state(1e-5, held), state(2e-5, splash)]
+    assert classify(history, CFG)[0] == "film-splash"
+    broken = np.vstack(droplets(5, 12, 1.5 * DX))
+    assert classify(history[:2] + [state(2e-5, broken)], CFG)[0] == "film-breakup"
+
+
+def test_a_drop_that_never_reached_the_wall_is_not_classified_as_an_impact():
+    history = [state(0.0, falling_drop(6.0), -U), state(1e-5, falling_drop(4.0), -U)]
+    assert classify(history, CFG)[0] == "not-impacted"
+
+
+def test_evaporated_fraction_from_the_mass_lost():
+    x = cap()
+    s = state(0.0, x, m0=1.25 * len(x))
+    assert s.evaporated == pytest.approx(0.2)
