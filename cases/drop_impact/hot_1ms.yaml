@@ -25,6 +25,7 @@ bodies:
   - {name: lid, shape: box, role: wall, lo: [-0.00015, 0.00015], hi: [0.00015, 0.0001625]}
 physics:
   momentum: {interface_repulsion: 0.14}
+  film_boiling: {T_leidenfrost: 473.15}
   # integrated continuity in the gas too: the summation density of a fed gas (the static
   # drop's choice) next to a wall sent gas particles through the floor within 2.5 us here
   continuity: {summation: []}

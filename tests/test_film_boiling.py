@@ -1,0 +1,85 @@
+"""The sub-grid vapour film: its pressure and vapour against the lubrication formulas, its mass
+balance, and when a scene turns it on."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conftest import case_from
+from sphkit.case import load_raw
+from sphkit_plugins.physics.film_boiling import carried_particles, film_forces, release_vapour
+
+CASES = Path(__file__).resolve().parents[1] / "cases" / "drop_impact"
+DX = 2.0e-6
+K_V, MU_V, RHO_V, H_V, T_B, T_W = 0.03, 1.0e-5, 3.0, 3.1e5, 372.0, 523.0
+
+
+def row(x0: float, count: int, delta: float) -> np.ndarray:
+    """`count` particles side by side, their film `delta` thick (centres at dx/2 + delta)."""
+    return np.column_stack([x0 + DX * np.arange(count), np.full(count, 0.5 * DX + delta)])
+
+
+def test_film_pressure_is_the_squeeze_film_parabola_of_each_footprint():
+    delta = 0.3 * DX
+    # two footprints (9 and 5 particles) 6 dx apart, and one particle well above the film
+    x = np.vstack([row(0.0, 9, delta), row(14 * DX, 5, delta), [[3 * DX, 5 * DX]]])
+    phase = np.zeros(len(x), np.int64)
+    mobile = np.ones(len(x), np.int64)
+    idx = carried_particles(x, phase, mobile, 0, 0.0, DX)
+    assert sorted(idx) == list(range(14))  # the particle 5 dx up is not carried
+    m = np.full(len(x), 700.0 * DX * DX)
+    dudt, gap, mdot = np.zeros_like(x), np.zeros(len(x)), np.zeros(len(x))
+    collapsed, thinnest, stiff = film_forces(idx, x, m, T_W, T_B, H_V, K_V, MU_V, RHO_V, 0.0, DX, 0.02,
+                                             dudt, gap, mdot)
+    assert collapsed == 0 and thinnest == pytest.approx(delta) and stiff > 0
+    flux = K_V * (T_W - T_B) / (H_V * delta)
+    for members in (np.arange(9), np.arange(9, 14)):
+        xs = x[members, 0]
+        xc, L = 0.5 * (xs.min() + xs.max()), 0.5 * (np.ptp(xs) + DX)
+        p = 6 * MU_V * flux * (L ** 2 - (xs - xc) ** 2) / (RHO_V * delta ** 3)
+        np.testing.assert_allclose(dudt[members, 1] * m[members], p * DX, rtol=1e-12)
+    np.testing.assert_allclose(mdot[:14], flux * DX, rtol=1e-12)
+    # the wider footprint carries more per particle at its centre (p ~ L^2)
+    assert dudt[4, 1] > 2 * dudt[11, 1]
+
+
+def test_a_collapsed_film_is_counted_and_its_pressure_held():
+    x = row(0.0, 5, 0.0)  # sitting on the wall: no film
+    idx = carried_particles(x, np.zeros(5, np.int64), np.ones(5, np.int64), 0, 0.0, DX)
+    dudt, gap, mdot = np.zeros_like(x), np.zeros(5), np.zeros(5)
+    collapsed, thinnest, _ = film_forces(idx, x, np.ones(5), T_W, T_B, H_V, K_V, MU_V, RHO_V, 0.0, DX,
+                                         0.02, dudt, gap, mdot)
+    assert collapsed == 5 and thinnest == pytest.approx(0.02 * DX)
+    assert np.all(np.isfinite(dudt))
+
+
+def test_the_film_vapour_goes_to_the_gas_neighbours_and_no_mass_is_lost():
+    rng = np.random.default_rng(3)
+    n = 40
+    phase = np.where(np.arange(n) < 10, 0, 1)  # 10 liquid, 30 gas
+    offsets = np.arange(0, 6 * n + 1, 6)
+    nb = rng.integers(0, n, size=6 * n)
+    w = rng.random(6 * n)
+    m = rng.random(n) + 0.5
+    rho, Y = np.full(n, 1.2), rng.random(n) * 0.5
+    mdot = np.where(phase == 0, 1e-3, 0.0)
+    dm, drho, dY = np.zeros(n), np.zeros(n), np.zeros(n)
+    release_vapour(np.arange(10), mdot, offsets, nb, w, phase, np.array([False, True]), m, rho, Y, dm, drho, dY)
+    assert abs(dm.sum()) < 1e-17
+    assert np.all(dm[:10] <= 0) and dm[10:].sum() > 0
+    gas = phase == 1
+    np.testing.assert_allclose(drho[gas], rho[gas] * dm[gas] / m[gas])
+    np.testing.assert_allclose(dY[gas], (1 - Y[gas]) * dm[gas] / m[gas])
+
+
+@pytest.mark.parametrize("name, active", [("hot_5ms.yaml", True), ("cold_5ms.yaml", False)])
+def test_the_film_is_on_only_above_the_leidenfrost_temperature(name, active):
+    """The same film section on the 250 C wall (above T_L = 200 C) and the 50 C wall."""
+    raw = load_raw(CASES / name)
+    raw["physics"]["film_boiling"] = {"T_leidenfrost": 473.15}
+    on = {d.name: d for d in case_from(raw, CASES).decisions}
+    assert on["film_boiling"].active is active
+    if not active:
+        assert "Leidenfrost" in on["film_boiling"].reason and "323.15" in on["film_boiling"].reason
