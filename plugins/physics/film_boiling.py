@@ -136,7 +136,6 @@ class FilmBoiling(Physics):
     summary = "sub-grid vapour film under a liquid on a wall above its Leidenfrost temperature"
     Config = FilmBoilingConfig
     provides = ("film_carried", "film_collapsed")
-    reads = ("T_wall",)
 
     @classmethod
     def needed(cls, scene, config):
@@ -164,10 +163,7 @@ class FilmBoiling(Physics):
         self.gas_role = np.array([n in gases for n in names], dtype=np.bool_)
         props = sim.scene.phases[liquid]
         self.T_B, self.h_v, M = props["T_B"], props["h_v"], props["M"]
-        P = sim.particles
-        walls = P["mobile"] == 0
-        hot = walls & (P["T_wall"] > self.config.T_leidenfrost)
-        self.T_w = float(P["T_wall"][hot].mean())
+        self.T_w = float(sim.scene.wall_temperatures.max())  # the hot wall (needed() checked it)
         self.rho_v = P_ATM * M / (R_GAS * 0.5 * (self.T_w + self.T_B))
         self.kappa = np.nan_to_num(sim.phases["kappa"])
         self.cp = np.where(np.isnan(sim.phases["cp"]), 1.0, sim.phases["cp"])
