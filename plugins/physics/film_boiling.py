@@ -13,13 +13,19 @@ sub-grid model of it for a flat wall below the liquid (normal +y at `wall_y`), i
 The last is the pressure that drives the vapour made under a footprint (centre x_c, half-width
 L: the carried particles, split where they are more than 2 dx apart) out to its edges as a
 Poiseuille flow in a layer of thickness delta (planar squeeze film). Each carried particle
-feels p_a dx / m_a away from the wall (its share of the footprint), gives the vapour it makes,
-m''_a dx per unit depth, to its gas neighbours (kernel-weighted: mass, the Stefan-flow density
-and the vapour fraction follow as in the phase change; conserved to round-off), and loses the
+feels p_a dx / m_a away from the wall (its share of the footprint), may give the vapour it
+makes, m''_a dx per unit depth, to its gas neighbours (below), and loses the
 wall's direct conduction: the heat that crosses the film is spent on that vapour, so the
 liquid's underside stays at its saturation temperature instead of being heated as if it wet
 the wall. Below a film of `delta_min` dx the film is counted as collapsed (the liquid touches:
 `film_collapsed`), and the pressure is that of delta_min.
+
+The film's vapour is handed to the gas only with `vapour_to_gas: true`: handed to the gas
+particles around the footprint (kernel weights), it unsettled the 1 m/s impact on the 250 C
+wall at 16 per D within 1 us of touchdown (a gas particle under the drop doubles its mass in
+0.8 us; gas at up to 140 m/s, liquid density +-26 %; without it: 13 m/s and +-5 %). By
+default the liquid keeps that mass and `film_vapour_mass` reports it (a fraction of the drop
+in `film_vapour_fraction`): the mass the film would have evaporated, left out of the scene.
 
 For orientation, iso-octane at 5 m/s on a 250 C wall (rho U^2 = 17 kPa, L = D/2): delta =
 1.6 um, half of the spacing at 16 particles per diameter. Vapour properties: k_v and mu_v in
@@ -49,6 +55,9 @@ class FilmBoilingConfig(PluginConfig):
     mu_vapour: float = F(1.0e-5, gt=0.0, description="viscosity of the vapour in the film [Pa s]")
     delta_min: float = F(0.02, gt=0.0, lt=0.5, description="thinnest film [dx]; below it the film counts "
                                                            "as collapsed and the pressure is held")
+    vapour_to_gas: bool = F(False, description="give the film's vapour to the gas around the carried particles; "
+                                               "false (measured: unstable, see the module docstring): the "
+                                               "liquid keeps that mass and film_vapour_mass reports it")
     cfl: float = F(0.2, gt=0.0, le=0.5, description="dt <= cfl sqrt(m delta / (4 F)) over the carried particles")
 
 
@@ -197,8 +206,9 @@ class FilmBoiling(Physics):
         collapsed, thinnest, self.stiff = film_forces(
             self.idx, P["x"], P["m"], self.T_w, self.T_B, self.h_v, c.k_vapour, c.mu_vapour, self.rho_v,
             c.wall_y, sim.dx, c.delta_min, P.rate("u"), P["film_gap"], mdot)
-        release_vapour(self.idx, mdot, nb.offsets, nb.idx, nb.w, P["phase"], self.gas_role, P["m"],
-                       P["rho"], P["Y"], P.rate("m"), P.rate("rho"), P.rate("Y"))
+        if c.vapour_to_gas:
+            release_vapour(self.idx, mdot, nb.offsets, nb.idx, nb.w, P["phase"], self.gas_role, P["m"],
+                           P["rho"], P["Y"], P.rate("m"), P.rate("rho"), P.rate("Y"))
         self.mdot_total = float(mdot.sum())
         sim.shared["film_carried"] = int(self.idx.size)
         sim.shared["film_collapsed"] = int(collapsed)
