@@ -1,4 +1,4 @@
-"""The `sphkit` command line: run, check, plugins, schema."""
+"""The `sphkit` command line: run, check, plugins, materials, schema, sweep."""
 from __future__ import annotations
 
 import argparse
@@ -213,6 +213,8 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("schema", help="JSON Schema of case files with the installed plugins")
     s.add_argument("--output", "-o", help="write to a file instead of stdout")
     s.set_defaults(func=cmd_schema)
+    from .sweep.cli import add_parser as add_sweep
+    add_sweep(sub)
     return p
 
 
