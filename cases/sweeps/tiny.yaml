@@ -4,12 +4,12 @@
 name: tiny
 base: ../taylor_green.yaml
 set:
-  time.t_end: 0.2
+  time.t_end: 0.5
   output.pictures: 0
   output.snapshots: 2
   output.checkpoint_every: 20   # often, so that an interrupted point resumes from a checkpoint
 grid:
-  resolution.nx: [16, 20]
+  resolution.nx: [24, 32]
   phases.fluid.mu: [0.01, 0.02]
 plots:
   map: {x: resolution.nx, y: phases.fluid.mu, marker: status}

@@ -117,7 +117,7 @@ def _fmt_eta(s: float | None) -> str:
     return f"ETA {s:.0f} s" if s < 120 else f"ETA {s / 60:.1f} min" if s < 7200 else f"ETA {s / 3600:.1f} h"
 
 
-def run_sweep(sweep: Sweep, out: Path, opts: Options, stream=sys.stderr) -> Outcome:
+def run_sweep(sweep: Sweep, out: Path, opts: Options, stream=None) -> Outcome:
     """Run every point that is not finished; returns what happened (the table is written by
     the caller from OUT)."""
     from distributed import wait
@@ -125,6 +125,7 @@ def run_sweep(sweep: Sweep, out: Path, opts: Options, stream=sys.stderr) -> Outc
     (out / "points").mkdir(parents=True, exist_ok=True)
     write_manifest(sweep, out)
     log = EventLog(out)
+    stream = stream or sys.stderr
     say = (lambda *a: None) if opts.quiet else (lambda text: print(text, file=stream, flush=True))
     states = {p.id: classify(run_dir(out, p.id), opts.retry_failed) for p in sweep.points}
     todo = [p for p in sweep.points if states[p.id].action in ("fresh", "resume", "retry")]
