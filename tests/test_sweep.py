@@ -114,7 +114,12 @@ def killed_and_restarted(tmp_path_factory):
         while not any(e["event"] == "finish" for e in read_log(out)):
             assert proc.poll() is None, proc.stdout.read().decode()
             assert time.monotonic() < deadline, "no point finished in 120 s"
-            time.sleep(0.05)
+            time.sleep(0.02)
+        deadline = time.monotonic() + 10  # and, to test resuming, until the next has a checkpoint
+        while time.monotonic() < deadline and proc.poll() is None and not any(
+                (d / "checkpoint.pkl").exists() and not (d / "summary.json").exists()
+                for d in (out / "points").iterdir()):
+            time.sleep(0.02)
         workers = [c.pid for c in psutil.Process(proc.pid).children(recursive=True)]
     finally:
         kill_group(proc)
@@ -142,6 +147,8 @@ def test_killed_sweep_restarts_and_runs_every_point_once(killed_and_restarted):
     before, out = r["before"], r["out"]
     finished = [k for k, v in before.items() if v["finished"]]
     assert finished, "the kill came before any point had finished"
+    assert any(v["checkpoint"] and not v["finished"] for v in before.values()), \
+        "the kill found no interrupted point with a checkpoint: resuming was not tested"
     manifest = json.loads((out / "sweep.json").read_text())
     ids = [p["id"] for p in manifest["points"]]
     assert len(ids) == 4
