@@ -227,3 +227,38 @@ def test_sweep_on_a_running_scheduler_gives_the_same_table(scheduler, killed_and
     for a, b in zip(local, remote, strict=True):
         assert {k: v for k, v in a.items() if k not in timing} == {k: v for k, v in b.items() if k not in timing}
     assert all(float(r["wall_s"]) > 0 for r in remote)
+
+
+# --- the table and plots from run directories --------------------------------------------------
+
+def test_table_takes_string_metrics_and_outcome(tmp_path):
+    """An `outcome` metric and a metric that is a number in one run and a string in another:
+    CSV and Parquet both hold them (the mixed column as text), and the map marks each outcome."""
+    pd = pytest.importorskip("pandas")
+    pytest.importorskip("pyarrow")
+    from sphkit.sweep import load_sweep
+    from sphkit.sweep.report import report
+    sweep = load_sweep(write_sweep(tmp_path, "base: BASE\ngrid: {resolution.nx: [16, 20, 24]}\n"
+                                             "plots: {map: {x: resolution.nx, y: metric.beta}}\n"))
+    out = tmp_path / "out"
+    summaries = [
+        {"status": "completed", "particles": 10, "steps": 3, "wall_s": 1.0,
+         "metrics": {"outcome": {"value": "deposition"}, "beta": {"value": 1.5}, "mixed": {"value": 2.0}}},
+        {"status": "completed", "particles": 10, "steps": 4, "wall_s": 2.0,
+         "metrics": {"outcome": {"value": "splash"}, "beta": {"value": 2.5}, "mixed": {"value": "n/a"}}},
+        {"status": "failed", "message": "RuntimeError: boom"},
+    ]
+    for p, s in zip(sweep.points, summaries):
+        d = out / "points" / p.id
+        d.mkdir(parents=True)
+        (d / "summary.json").write_text(json.dumps(s))
+    written = report(sweep, out)
+    assert out / "plots" / "regime_map.png" in written and out / "plots" / "metric_beta.png" in written
+    rows = read_csv(out / "results.csv")
+    assert [r["outcome"] for r in rows] == ["deposition", "splash", ""]
+    assert [r["status"] for r in rows] == ["completed", "completed", "failed"]
+    assert [r["particle_steps"] for r in rows] == ["30", "40", ""]
+    assert rows[2]["message"] == "RuntimeError: boom" and "metric.outcome" not in rows[0]
+    frame = pd.read_parquet(out / "results.parquet")
+    assert list(frame["metric.mixed"][:2]) == ["2.0", "n/a"]
+    assert list(frame["metric.beta"][:2]) == [1.5, 2.5] and frame["resolution.nx"].tolist() == [16, 20, 24]

@@ -51,6 +51,7 @@ def regime_map(rows: list[dict], x: str, y: str, marker: str, path: Path, title:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    rows = [r for r in rows if r.get(x) not in (None, "") and r.get(y) not in (None, "")]
     xs, xcats, xlog = _axis([r[x] for r in rows])
     ys, ycats, ylog = _axis([r[y] for r in rows])
     kinds = list(dict.fromkeys(_marker_of(r, marker) for r in rows))
@@ -125,11 +126,13 @@ def report(sweep: Sweep, out: Path, map_x: str | None = None, map_y: str | None 
     x = map_x or (cfg.map.x if cfg.map else None) or (keys[0] if len(keys) >= 2 else None)
     y = map_y or (cfg.map.y if cfg.map else None) or (keys[1] if len(keys) >= 2 else None)
     for flag, key in (("--map-x", x), ("--map-y", y)):
-        if key is not None and key not in keys:
+        if key is not None and key not in keys and not key.startswith("metric."):
             from .spec import SweepError
-            raise SweepError(f"{flag}: {key!r} is not a swept key; swept: {', '.join(keys)}")
+            raise SweepError(f"{flag}: {key!r} is neither a swept key nor a metric column (metric.<name>); "
+                             f"swept: {', '.join(keys)}")
     mark = marker or (cfg.map.marker if cfg.map else "outcome")
-    if x and y:
+    if x and y and all(any(_number(r.get(k)) is not None or r.get(k) not in (None, "") for r in rows)
+                       for k in (x, y)):  # a metric axis needs at least one finished point
         written.append(regime_map(rows, x, y, mark, plots / "regime_map.png", sweep.name))
     against = cfg.against or keys[0]
     names = cfg.metrics or [c[len("metric."):] for c in columns if c.startswith("metric.")]

@@ -33,8 +33,8 @@ class _Strict(BaseModel):
 
 
 class MapPlot(_Strict):
-    x: str = Field(description="swept key on the map's x axis")
-    y: str = Field(description="swept key on the map's y axis")
+    x: str = Field(description="map's x axis: a swept key or a metric column (metric.weber)")
+    y: str = Field(description="map's y axis: a swept key or a metric column")
     marker: str = Field("outcome", description="table column that picks the marker (default: the "
                                                "`outcome` metric, else the run status)")
 
@@ -106,7 +106,7 @@ def _text(value: Any) -> str:
     return value if isinstance(value, str) else json.dumps(value)
 
 
-def _slug(swept: dict[str, Any], limit: int = 40) -> str:
+def _slug(swept: dict[str, Any], limit: int = 60) -> str:
     """A readable part of a point id: the last name of each key and its value."""
     parts = []
     for key, value in swept.items():
@@ -163,8 +163,9 @@ def load_sweep(path: str | Path) -> Sweep:
         raise SweepError(f"base: case file {str(base)!r} does not exist (relative to {path.parent}/)")
     sweep = Sweep(path, spec, base, expand(spec))
     for where, key in _plot_keys(spec):
-        if key not in sweep.keys:
-            raise SweepError(f"{where}: {key!r} is not a swept key; swept: {', '.join(sweep.keys)}")
+        if key not in sweep.keys and not key.startswith("metric."):
+            raise SweepError(f"{where}: {key!r} is neither a swept key nor a metric column (metric.<name>); "
+                             f"swept: {', '.join(sweep.keys)}")
     return sweep
 
 
