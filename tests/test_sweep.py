@@ -262,3 +262,27 @@ def test_table_takes_string_metrics_and_outcome(tmp_path):
     frame = pd.read_parquet(out / "results.parquet")
     assert list(frame["metric.mixed"][:2]) == ["2.0", "n/a"]
     assert list(frame["metric.beta"][:2]) == [1.5, 2.5] and frame["resolution.nx"].tolist() == [16, 20, 24]
+
+
+def test_unstable_point_is_recorded_and_rerun_only_with_retry_failed(tmp_path):
+    """A point that goes unstable (a fixed dt far too large) is in the table as such, exit 3;
+    the same command leaves it alone; --retry-failed runs it again."""
+    sweep = write_sweep(tmp_path, "base: BASE\nset: {time.t_end: 0.2, resolution.nx: 16, output.pictures: 0}\n"
+                                  "points: [{time.dt: 0.002}, {time.dt: 0.05}]\n")
+    out = tmp_path / "out"
+    cmd = [str(BIN / "sphkit"), "sweep", str(sweep), "--out", str(out), "--dashboard-address", ":0"]
+    first = subprocess.run(cmd, env=ENV, capture_output=True, text=True, timeout=120)
+    assert first.returncode == 3, first.stderr
+    rows = read_csv(out / "results.csv")
+    assert [r["status"] for r in rows] == ["completed", "unstable"]
+    assert "non-finite" in rows[1]["message"]
+    again = subprocess.run(cmd, env=ENV, capture_output=True, text=True, timeout=120)
+    assert again.returncode == 3 and "1 failed before (kept; --retry-failed reruns them)" in again.stderr
+    retry = subprocess.run(cmd + ["--retry-failed"], env=ENV, capture_output=True, text=True, timeout=120)
+    assert retry.returncode == 3
+    sessions = {}
+    for e in read_log(out):
+        if e["event"] == "submit":
+            sessions.setdefault(e["session"], []).append(e["point"])
+    runs = list(sessions.values())
+    assert len(runs) == 2 and len(runs[0]) == 2 and runs[1] == [rows[1]["point"]]   # the retry ran only it
