@@ -185,6 +185,31 @@ def test_rerun_of_a_finished_sweep_runs_nothing(killed_and_restarted, capsys):
     assert not any(e["event"] in ("submit", "finish") for e in read_log(out)[n:])
 
 
+def test_finished_points_of_a_changed_base_case_stop_the_sweep(killed_and_restarted, tmp_path, capsys):
+    """The same sweep file next to an edited copy of its base case: the same point ids, but the
+    finished runs were made for the old case, so the sweep refuses (exit 2) before running."""
+    (tmp_path / "sweeps").mkdir()
+    (tmp_path / "sweeps" / "tiny.yaml").write_text(TINY.read_text())
+    base = (ROOT / "cases" / "taylor_green.yaml").read_text()
+    (tmp_path / "taylor_green.yaml").write_text(base.replace("coefficient: 2.0", "coefficient: 1.5"))
+    out = killed_and_restarted["out"]
+    n = len(read_log(out))
+    assert main(["sweep", str(tmp_path / "sweeps" / "tiny.yaml"), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "4 finished points were run for a different case" in err and "point 0 (resolution.nx=24" in err
+    assert len(read_log(out)) == n                              # nothing ran
+
+
+def test_second_sweep_into_the_same_out_is_refused(tmp_path):
+    from sphkit.sweep.state import Busy, sweep_lock
+    with sweep_lock(tmp_path):
+        with pytest.raises(Busy, match=f"pid {os.getpid()}"):
+            with sweep_lock(tmp_path):
+                pass
+    with sweep_lock(tmp_path):                                   # released after the session
+        pass
+
+
 # --- a separately started scheduler and worker -----------------------------------------------
 
 def free_port() -> int:
@@ -253,6 +278,7 @@ def test_table_takes_string_metrics_and_outcome(tmp_path):
         d.mkdir(parents=True)
         (d / "summary.json").write_text(json.dumps(s))
     written = report(sweep, out)
+    assert main(["sweep", str(tmp_path / "sweep.yaml"), "--out", str(out), "--collect-only"]) == 3  # one failed
     assert out / "plots" / "regime_map.png" in written and out / "plots" / "metric_beta.png" in written
     rows = read_csv(out / "results.csv")
     assert [r["outcome"] for r in rows] == ["deposition", "splash", ""]

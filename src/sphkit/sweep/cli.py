@@ -32,11 +32,17 @@ def cmd_sweep(args) -> int:
     from .execute import Options, run_sweep
     from .report import report
     from .spec import SweepError, check_points, load_sweep
+    from .execute import stale_points
+    from .state import Busy
     try:
         sweep = load_sweep(args.sweep)
         out = Path(args.out or Path("runs") / "sweeps" / sweep.name)
         if not args.collect_only:
-            check_points(sweep)
+            stale = stale_points(sweep, out, check_points(sweep))
+            if stale:
+                raise SweepError(f"{len(stale)} finished points were run for a different case than the sweep "
+                                 "gives now (the base case changed since); delete their directories to rerun "
+                                 "them, or choose another --out:\n  " + "\n  ".join(stale))
     except SweepError as exc:
         print(f"sphkit: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -54,6 +60,9 @@ def cmd_sweep(args) -> int:
                        quiet=args.quiet)
         try:
             run_sweep(sweep, out, opts)
+        except Busy as exc:
+            print(f"sphkit: {exc}", file=sys.stderr)
+            return EXIT_BAD_INPUT
         except KeyboardInterrupt:
             print("sphkit: sweep interrupted; the same command resumes it (finished points are kept)",
                   file=sys.stderr)

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .spec import Sweep
-from .state import EventLog, classify, run_dir
+from .state import EventLog, classify, run_case_json, run_dir, sweep_lock
 from .task import TOPIC, run_point
 
 
@@ -117,12 +117,31 @@ def _fmt_eta(s: float | None) -> str:
     return f"ETA {s:.0f} s" if s < 120 else f"ETA {s / 60:.1f} min" if s < 7200 else f"ETA {s / 3600:.1f} h"
 
 
+def stale_points(sweep: Sweep, out: Path, cases: list) -> list[str]:
+    """Finished points whose run was made for another case than the one the sweep now gives
+    (the base case file changed since): their results would be silently wrong in the table."""
+    from ..case import case_json
+    stale = []
+    for p, case in zip(sweep.points, cases, strict=True):
+        d = run_dir(out, p.id)
+        if classify(d).action == "skip":
+            have = run_case_json(d)
+            if have is not None and have != case_json(case.plan.case):
+                stale.append(f"point {p.index} ({p.label()}): {d}")
+    return stale
+
+
 def run_sweep(sweep: Sweep, out: Path, opts: Options, stream=None) -> Outcome:
-    """Run every point that is not finished; returns what happened (the table is written by
-    the caller from OUT)."""
-    from distributed import wait
+    """Run every point that is not finished (holding OUT's lock); returns what happened (the
+    table is written by the caller from OUT)."""
     out = Path(out)
     (out / "points").mkdir(parents=True, exist_ok=True)
+    with sweep_lock(out):
+        return _run_sweep(sweep, out, opts, stream)
+
+
+def _run_sweep(sweep: Sweep, out: Path, opts: Options, stream=None) -> Outcome:
+    from distributed import wait
     write_manifest(sweep, out)
     log = EventLog(out)
     stream = stream or sys.stderr

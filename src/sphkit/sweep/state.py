@@ -13,9 +13,11 @@ person can check that every point ran exactly once across restarts.
 """
 from __future__ import annotations
 
+import fcntl
 import json
 import os
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -77,3 +79,41 @@ def read_log(out: Path) -> list[dict]:
     if not path.exists():
         return []
     return [json.loads(l) for l in path.read_text().splitlines() if l.strip()]
+
+
+def run_case_json(directory: Path) -> str | None:
+    """The resolved case a run directory's result.h5 was written for, or None."""
+    import h5py
+    try:
+        with h5py.File(Path(directory) / "result.h5", "r") as f:
+            value = f.attrs.get("case")
+    except OSError:
+        return None
+    return value.decode() if isinstance(value, bytes) else value
+
+
+class Busy(Exception):
+    """Another sweep session writes into the same OUT."""
+
+
+@contextmanager
+def sweep_lock(out: Path):
+    """Hold OUT/.sweep.lock (flock) for a session: two sweeps into one OUT would run points
+    twice. The lock goes with the process, SIGKILL included."""
+    path = Path(out) / ".sweep.lock"
+    f = open(path, "a+")
+    try:
+        fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        f.seek(0)
+        holder = f.read().strip() or "?"
+        f.close()
+        raise Busy(f"another sweep (pid {holder}) is running into {out}/; wait for it or choose another --out") from None
+    try:
+        f.seek(0)
+        f.truncate()
+        f.write(str(os.getpid()))
+        f.flush()
+        yield
+    finally:
+        f.close()
