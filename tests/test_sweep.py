@@ -183,6 +183,10 @@ def test_rerun_of_a_finished_sweep_runs_nothing(killed_and_restarted, capsys):
     assert main(["sweep", str(TINY), "--out", str(out)]) == 0      # no cluster is started
     assert "4 finished (skipped)" in capsys.readouterr().err
     assert not any(e["event"] in ("submit", "finish") for e in read_log(out)[n:])
+    import sphkit.sweep
+    rows = sphkit.sweep.run(TINY, out)                             # the Python API: the same
+    assert [r["status"] for r in rows] == ["completed"] * 4
+    assert [r["point"] for r in rows] == [r["point"] for r in read_csv(out / "results.csv")]
 
 
 def test_finished_points_of_a_changed_base_case_stop_the_sweep(killed_and_restarted, tmp_path, capsys):
