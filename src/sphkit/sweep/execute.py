@@ -83,12 +83,15 @@ class Monitor:
     def __init__(self):
         self.lock = threading.Lock()
         self.running: dict[str, float] = {}
+        self.finished: set[str] = set()  # events arrive through the scheduler, possibly late
 
     def on_event(self, event) -> None:
         _, msg = event
         if not isinstance(msg, dict) or "point" not in msg:
             return
         with self.lock:
+            if msg["point"] in self.finished:
+                return
             if msg.get("event") == "start":
                 self.running[msg["point"]] = 0.0
             elif msg.get("event") == "progress":
@@ -96,6 +99,7 @@ class Monitor:
 
     def done(self, point: str) -> None:
         with self.lock:
+            self.finished.add(point)
             self.running.pop(point, None)
 
     def snapshot(self) -> dict[str, float]:
@@ -168,6 +172,8 @@ def _run_sweep(sweep: Sweep, out: Path, opts: Options, stream=None) -> Outcome:
         where = (f"scheduler {opts.scheduler} ({len(workers)} workers)" if opts.scheduler
                  else f"LocalCluster, {opts.workers} worker process(es) x 1 thread")
         say(f"dask: {where}; dashboard {client.dashboard_link}")
+        if workers is not None and not workers:
+            say("dask: the scheduler has no workers yet; the points wait until workers join")
         monitor = Monitor()
         client.subscribe_topic(TOPIC, monitor.on_event)
         futures = {}
@@ -203,10 +209,10 @@ def _run_sweep(sweep: Sweep, out: Path, opts: Options, stream=None) -> Outcome:
             now = time.perf_counter()
             if pending and (done or now - last_line >= opts.progress_s):
                 last_line = now
-                running = {k: v for k, v in monitor.snapshot().items()}
+                running = monitor.snapshot()
                 n_done = res.finished + res.failed
                 say(f"sweep: {res.skipped + res.finished}/{res.total} done, {len(running)} running, "
-                    f"{res.failed + res.kept_failed} failed, {len(pending) - len(running)} waiting; "
+                    f"{res.failed + res.kept_failed} failed, {max(len(pending) - len(running), 0)} waiting; "
                     f"{_fmt_eta(_eta(now - t0, n_done, running, len(todo)))}")
     res.wall_s = time.perf_counter() - t0
     say(f"sweep {sweep.name}: {res.skipped + res.finished}/{res.total} finished, "
