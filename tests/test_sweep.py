@@ -107,7 +107,8 @@ def killed_and_restarted(tmp_path_factory):
     """Run the tiny sweep on one worker, SIGKILL the whole process group as soon as the first
     point has finished, then run the same command again. Returns what was seen."""
     out = tmp_path_factory.mktemp("sweep") / "out"
-    proc = subprocess.Popen(sweep_cmd(out, "--workers", "1"), env=ENV, start_new_session=True,
+    bare = {k: v for k, v in ENV.items() if k not in ("NUMBA_NUM_THREADS", "SPHKIT_THREADS")}
+    proc = subprocess.Popen(sweep_cmd(out, "--workers", "1"), env=bare, start_new_session=True,
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
     try:
         deadline = time.monotonic() + 120
@@ -135,7 +136,7 @@ def killed_and_restarted(tmp_path_factory):
                           "mtime": s.stat().st_mtime_ns if s.exists() else None,
                           "summary": s.read_text() if s.exists() else None}
     t0 = time.monotonic()
-    again = subprocess.run(sweep_cmd(out, "--workers", "1"), env=ENV, capture_output=True, text=True,
+    again = subprocess.run(sweep_cmd(out, "--workers", "1"), env=bare, capture_output=True, text=True,
                            timeout=180)
     return {"out": out, "before": before, "rc": again.returncode, "log": again.stderr + again.stdout,
             "restart_s": time.monotonic() - t0}
@@ -171,6 +172,8 @@ def test_killed_sweep_restarts_and_runs_every_point_once(killed_and_restarted):
             expected = "resume" if before.get(pid, {}).get("checkpoint") else "fresh"
             assert submits[0]["action"] == expected
             assert finishes[0]["status"] == "completed"
+    # the sweep made its workers single-threaded by itself (its own environment had no setting)
+    assert {(e["threads"], e["numba_threads"]) for e in events if e["event"] == "finish"} == {(1, 1)}
     rows = read_csv(out / "results.csv")
     assert [r["point"] for r in rows] == ids
     assert all(r["status"] == "completed" and float(r["metric.l1_speed"]) > 0 for r in rows)

@@ -68,13 +68,24 @@ def dask_client(opts: Options):
         with Client(opts.scheduler, timeout="30s") as client:
             yield client
         return
-    env = {"NUMBA_NUM_THREADS": str(opts.threads), "SPHKIT_THREADS": str(opts.threads),
-           "OMP_NUM_THREADS": "1"}
-    os.environ.update(env)  # inherited by the spawned workers before numba is imported there
-    with LocalCluster(n_workers=opts.workers, threads_per_worker=1, processes=True, env=env,
-                      dashboard_address=opts.dashboard_address, silence_logs=logging.ERROR) as cluster, \
-            Client(cluster) as client:
-        yield client
+    import dask
+    env = {"NUMBA_NUM_THREADS": str(opts.threads), "SPHKIT_THREADS": str(opts.threads)}
+    # set in each worker process before it starts (numba reads its thread count on import);
+    # the nannies write them into this process's environment to spawn: put it back after
+    spawn_env = {**dask.config.get("distributed.nanny.pre-spawn-environ", {}), **env}
+    saved = {k: os.environ.get(k) for k in spawn_env}
+    try:
+        with dask.config.set({"distributed.nanny.pre-spawn-environ": spawn_env}), \
+                LocalCluster(n_workers=opts.workers, threads_per_worker=1, processes=True, env=env,
+                             dashboard_address=opts.dashboard_address, silence_logs=logging.ERROR) as cluster, \
+                Client(cluster) as client:
+            yield client
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
 
 
 class Monitor:
@@ -201,7 +212,8 @@ def _run_sweep(sweep: Sweep, out: Path, opts: Options, stream=None) -> Outcome:
                 res.finished += ok
                 res.failed += not ok
                 log.write("finish", point=p.id, status=record["status"], mode=record.get("mode"),
-                          wall_s=record.get("wall_s"), message=record.get("message"))
+                          wall_s=record.get("wall_s"), message=record.get("message"),
+                          threads=record.get("threads"), numba_threads=record.get("numba_threads"))
                 say(f"  point {p.index} [{p.id}] {record['status']}"
                     + (f" ({record['mode']})" if record.get("mode") == "resume" else "")
                     + (f" in {record['wall_s']:.1f} s" if record.get("wall_s") is not None else "")

@@ -157,7 +157,8 @@ def load_sweep(path: str | Path) -> Sweep:
     try:
         spec = SweepFile.model_validate(raw)
     except ValidationError as exc:
-        raise SweepError(format_errors(exc, SweepFile).replace("invalid case:", f"invalid sweep {path}:", 1)) from None
+        text = format_errors(exc, SweepFile).replace("invalid case:", f"invalid sweep {path}:", 1)
+        raise SweepError(text.replace("  : Value error, ", "  ")) from None  # the whole-file checks
     base = (path.parent / spec.base).resolve()
     if not base.exists():
         raise SweepError(f"base: case file {str(base)!r} does not exist (relative to {path.parent}/)")
@@ -189,8 +190,7 @@ def check_points(sweep: Sweep, limit: int = 10) -> list:
         except (CaseError, ValueError) as exc:
             lines = str(exc).splitlines()
             head = lines[0] if lines and not lines[0].startswith("invalid case") else "invalid case:"
-            rest = [l for l in lines[1:]] if len(lines) > 1 else []
-            text = f"point {p.index} ({p.label()}): {head}" + "".join(f"\n  {l}" for l in rest)
+            text = f"point {p.index} ({p.label()}): {head}" + "".join(f"\n  {l}" for l in lines[1:])
             bad.append(text)
     if bad:
         shown = bad[:limit] + ([f"... and {len(bad) - limit} more points"] if len(bad) > limit else [])

@@ -68,7 +68,9 @@ def run_point(base: str, overrides: dict[str, Any], directory: str, action: str,
         summary = read_summary(Path(directory)) or {}
         return {"point": point_id, "status": summary.get("status", "failed"), "mode": mode,
                 "message": f"{type(exc).__name__}: {exc}", "task_s": time.perf_counter() - t0}
+    import numba
     summary = read_summary(Path(directory)) or {}
     return {"point": point_id, "status": summary.get("status", "unknown"), "mode": mode,
             "message": note or summary.get("message", ""), "wall_s": summary.get("wall_s"),
-            "task_s": time.perf_counter() - t0}
+            "task_s": time.perf_counter() - t0, "threads": summary.get("threads"),
+            "numba_threads": numba.config.NUMBA_NUM_THREADS}
