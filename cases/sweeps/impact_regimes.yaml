@@ -9,7 +9,9 @@
 # floor body's temperature (bodies.2.temperature) with the air and the drop at 20 C, which
 # switches on sphkit's heat, species, phase change and split/merge in a scene that nobody has
 # validated for hot walls (no Leidenfrost vapour-layer physics): the keys and the base are to
-# be changed to the hot-wall scene's after the merge. The outcome column and the regime map's
+# be changed to the hot-wall scene's after the merge (main's cases/drop_impact/hot_*.yaml, commit
+# 44786dd, hold the wall temperature in the same key, bodies.2.temperature, and U in
+# bodies.1.velocity.1, with t_end = 3 D/U as here). The outcome column and the regime map's
 # markers need the `outcome` metric of the impact_outcome probe (issue 11); until then the map
 # marks each point by its run status.
 name: impact_regimes
