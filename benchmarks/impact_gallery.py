@@ -28,7 +28,7 @@ def scales(run) -> tuple[float, float, int, list[str]]:
     """(D, U, liquid phase index, phase names) of an impact run."""
     m = run.metrics
     case = run.case
-    names = list(case["phases"])
+    names = run.phase_names
     probe = case["analysis"].get("impact_outcome") or case["analysis"].get("impact_spreading")
     return float(m["drop_diameter"]["value"]), float(m["impact_speed"]["value"]), names.index(probe["phase"]), names
 
@@ -77,7 +77,8 @@ def pictures(run_dir: Path, out: Path) -> list[Path]:
     name = run.summary["case"]
     box = frame_box(run, k, D)
     first, last = run.snapshot(0), run.snapshot(-1)
-    temps = np.concatenate([first["T"], last["T"]]) - 273.15 if "T" in first else np.array([0.0, 1.0])
+    temps = (np.concatenate([first["T"][first["mobile"] == 1], last["T"][last["mobile"] == 1]]) - 273.15
+             if "T" in first else np.array([0.0, 1.0]))
     T_range = (float(temps.min()), float(temps.max()))
     width = (box[1] - box[0])
     size = max(0.3, (72 * 4.0 * run.summary["dx"] / D / width) ** 2)

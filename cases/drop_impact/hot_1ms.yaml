@@ -4,7 +4,7 @@
 # Domain 6 D wide and 3 D tall: the spread film stays 2 D from its periodic image's
 # edge and a rebound has 2 D above the drop (the impact_outcome probe reports the
 # liquid's closest approach to the lid and to the periodic edges, domain_margin, in D).
-# t_end = 4 D/U. 16 particles per D; --set resolution.dx=1.5625e-6 for 32.
+# t_end = 2 D/U. 16 particles per D; --set resolution.dx=1.5625e-6 for 32.
 name: drop_impact_hot_1ms
 description: iso-octane drop, 1 m/s, wall at 250 C (seed outcome rebound)
 dimension: 2
@@ -25,12 +25,18 @@ bodies:
   - {name: lid, shape: box, role: wall, lo: [-0.00015, 0.00015], hi: [0.00015, 0.0001625]}
 physics:
   momentum: {interface_repulsion: 0.14}
+  # the vapour film under the drop (sub-grid: about 1.6 um, half a spacing); the Leidenfrost
+  # temperature is stated, not measured: 200 C, 100 K above iso-octane's boiling point (99 C), as
+  # hydrocarbons' lie tens of degrees above T_B; any value between the seed's walls (50 and 250 C)
+  # gives the same six scenes
   film_boiling: {T_leidenfrost: 473.15}
   # integrated continuity in the gas too: the summation density of a fed gas (the static
   # drop's choice) next to a wall sent gas particles through the floor within 2.5 us here
-  continuity: {summation: []}
+  # sound speed 20 U (20 m/s in the liquid): at the automatic 10 U the liquid's surface
+  # particles swung by +-8 % before impact (the capillary speed is 1.04 m/s, as fast as U)
+  continuity: {summation: [], sound_speed_factor: 20}
 analysis:
   impact_spreading: {phase: liquid}
   impact_outcome: {phase: liquid}
-time: {t_end: 0.0002}
+time: {t_end: 1.0e-4}
 output: {snapshots: 20, pictures: 6, color_by: T}

@@ -25,6 +25,10 @@ bodies:
   - {name: lid, shape: box, role: wall, lo: [-0.0002, 0.0001], hi: [0.0002, 0.0001125]}
 physics:
   momentum: {interface_repulsion: 0.14}
+  # the vapour film under the drop (sub-grid: about 1.6 um, half a spacing); the Leidenfrost
+  # temperature is stated, not measured: 200 C, 100 K above iso-octane's boiling point (99 C), as
+  # hydrocarbons' lie tens of degrees above T_B; any value between the seed's walls (50 and 250 C)
+  # gives the same six scenes
   film_boiling: {T_leidenfrost: 473.15}
   # integrated continuity in the gas too: the summation density of a fed gas (the static
   # drop's choice) next to a wall sent gas particles through the floor within 2.5 us here

@@ -173,7 +173,7 @@ def _run(plan: Plan, out: Path, quiet: bool, state: dict | None = None, callback
     guards = Guards.for_case(case, stream=None if quiet else sys.stderr)
     dt_first = None
     if state is None:
-        result = ResultFile(out / "result.h5", case_json(case), case.output.fields)
+        result = ResultFile(out / "result.h5", case_json(case), case.output.fields, sim.phases.names)
     else:  # resume: the checkpointed state, and the file without what came after it
         checkpoint.restore(sim, state)
         d = state["driver"]
@@ -276,6 +276,7 @@ def _run(plan: Plan, out: Path, quiet: bool, state: dict | None = None, callback
         "dx": sim.dx,
         "h": sim.h,
         "kernel": case.resolution.kernel,
+        "phase_names": list(sim.phases.names),
         "particles": int(sim.particles.n),
         "threads": int(sim.threads),
         "thread_switches": int(sim.tuner.switches),

@@ -98,6 +98,14 @@ class Run:
         with h5py.File(self.path / "result.h5") as f:
             return json.loads(f.attrs["case"])
 
+    @property
+    def phase_names(self) -> list[str]:
+        """Names of the phases in the order the particle field `phase` indexes them."""
+        with h5py.File(self.path / "result.h5") as f:
+            if "phase_names" in f.attrs:
+                return json.loads(f.attrs["phase_names"])
+        return list(self.summary.get("phase_names") or self.case["phases"])
+
     def series(self, probe: str) -> dict[str, np.ndarray]:
         """A probe's time series ({name: array})."""
         with h5py.File(self.path / "result.h5") as f:

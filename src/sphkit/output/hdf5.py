@@ -24,7 +24,7 @@ def versions() -> dict[str, str]:
 class ResultFile:
     """Appends snapshots to DIR/result.h5 and keeps the list for the XDMF sidecar."""
 
-    def __init__(self, path: Path, case_json: str, fields: list[str] | None):
+    def __init__(self, path: Path, case_json: str, fields: list[str] | None, phase_names: list[str] = ()):
         self.path = Path(path)
         self.fields = fields
         self.snapshots: list[tuple[str, float, int, dict[str, tuple]]] = []
@@ -32,6 +32,7 @@ class ResultFile:
             f.attrs["case"] = case_json
             f.attrs["versions"] = json.dumps(versions())
             f.attrs["created"] = datetime.now(timezone.utc).isoformat()
+            f.attrs["phase_names"] = json.dumps(list(phase_names))  # the field `phase` indexes these
             f.create_group("snapshots")
 
     @classmethod
