@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import case_from
+from conftest import case_from, run_raw
 from sphkit.case import load_raw
 from sphkit_plugins.physics.film_boiling import carried_particles, film_forces, release_vapour
 
@@ -83,3 +83,25 @@ def test_the_film_is_on_only_above_the_leidenfrost_temperature(name, active):
     assert on["film_boiling"].active is active
     if not active:
         assert "Leidenfrost" in on["film_boiling"].reason and "323.15" in on["film_boiling"].reason
+
+
+def contact_run(tmp_path, film: bool):
+    """The 5 m/s impact on the 250 C wall at 8 per D, to 0.8 D/U (touchdown at 0.14 D/U)."""
+    raw = load_raw(CASES / "hot_5ms.yaml", ["resolution.dx=6.25e-6", "time.t_end=8.0e-6", "output.pictures=0",
+                                            "output.snapshots=1", "analysis.impact_outcome.every=5"])
+    if not film:
+        del raw["physics"]["film_boiling"]
+    return run_raw(raw, tmp_path / ("film" if film else "bare"), CASES)
+
+
+@pytest.mark.slow  # two impacts at 8 per D: about 60 s of CPU with their compilation
+def test_the_film_keeps_the_drop_off_the_hot_wall_and_without_it_the_drop_touches(tmp_path):
+    with_film, bare = contact_run(tmp_path, True), contact_run(tmp_path, False)
+    for res in (with_film, bare):
+        assert res.summary["status"] == "completed"
+        assert res.metrics["mass_conservation"]["error"] < 1e-13
+    m, b = with_film.metrics, bare.metrics
+    assert m["film_carried_max"]["value"] >= 5  # the drop's underside rode on the film
+    assert m["outcome_family"]["value"] == "film" and m["outcome_contact_max"]["value"] < 3
+    assert m["outcome_gap_min"]["value"] > 0.1  # its lowest particles stayed above the wall's dx/2
+    assert b["outcome_family"]["value"] == "contact" and b["outcome_contact_max"]["value"] >= 5
