@@ -1,6 +1,6 @@
 # Regime map of an iso-octane drop (D = 50 um) hitting a wall in air: impact speed U over
-# 1-50 m/s x wall temperature T_w over 50-250 C (6 x 3 = 18 points), 16 particles across the
-# drop (the base case's resolution). Each U runs to t = 3 D/U (the points link U and t_end).
+# 1-50 m/s x wall temperature T_w over 50-250 C (6 x 3 = 18 points), 8 particles across the
+# drop (half the scenes' resolution). Each U runs to t = 3 D/U (the points link U and t_end).
 #   sphkit sweep cases/sweeps/impact_regimes.yaml --check        # validate all 18, run nothing
 #   sphkit sweep cases/sweeps/impact_regimes.yaml --workers 2
 #
@@ -12,6 +12,8 @@ name: impact_regimes
 base: ../drop_impact/hot_5ms.yaml
 set:
   output.pictures: 2
+  resolution.dx: 6.25e-6          # 8 particles per D: a map in about half an hour on 2 cores
+                                   # (the scenes' own 16 per D costs 8x)
 points:                            # U (the drop's y velocity) and t_end = 3 D/U
   - {bodies.1.velocity.1: -1.0, time.t_end: 1.5e-4, physics.continuity.sound_speed_factor: 20}  # as hot_1ms.yaml
   - {bodies.1.velocity.1: -2.0, time.t_end: 7.5e-5}
