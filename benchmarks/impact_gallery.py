@@ -43,7 +43,9 @@ def frame_box(run, k: int, D: float) -> tuple[float, float, float, float]:
             lo = np.minimum(lo, s["x"][liq].min(axis=0))
             hi = np.maximum(hi, s["x"][liq].max(axis=0))
     pad = 0.25 * D
-    return (lo[0] - pad) / D, (hi[0] + pad) / D, -0.3, (hi[1] + pad) / D
+    dlo, dhi = run.case["domain"]["lo"], run.case["domain"]["hi"]  # strays past the lid: off the frame
+    return (max(lo[0] - pad, dlo[0]) / D, min(hi[0] + pad, dhi[0]) / D, -0.3,
+            min(hi[1] + pad, dhi[1] + 0.3 * D) / D)
 
 
 def draw(axes, s: dict, k: int, names: list[str], D: float, box, T_range, size: float):
