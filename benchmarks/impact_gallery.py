@@ -87,13 +87,13 @@ def pictures(run_dir: Path, out: Path) -> list[Path]:
     written = []
 
     def figure():
-        fig, axes = plt.subplots(1, 2, figsize=(11, 3.2 + 6.0 * (box[3] - box[2]) / width), dpi=110,
+        fig, axes = plt.subplots(1, 2, figsize=(11, 3.2 + 6.0 * (box[3] - box[2]) / width), dpi=90,
                                  sharey=True, constrained_layout=True)
         return fig, axes
 
     def finish(fig, axes, sc, t):
-        axes[0].legend(loc="upper left", bbox_to_anchor=(0.0, -0.25), ncol=2, fontsize=8, markerscale=4,
-                       frameon=False)
+        axes[0].legend(loc="upper left", bbox_to_anchor=(0.0, -0.25), ncol=2, fontsize=8,
+                       markerscale=6.0 / np.sqrt(size), frameon=False)
         if sc is not None and not getattr(fig, "_has_bar", False):
             fig.colorbar(sc, ax=axes[1], label="T [°C]", shrink=0.9)
             fig._has_bar = True
@@ -119,7 +119,7 @@ def pictures(run_dir: Path, out: Path) -> list[Path]:
         return []
     anim = FuncAnimation(fig, update, frames=len(times), blit=False)
     gif = out / f"{name}.gif"
-    anim.save(gif, writer=PillowWriter(fps=4), dpi=70)
+    anim.save(gif, writer=PillowWriter(fps=4), dpi=50)
     plt.close(fig)
     written.append(gif)
 
