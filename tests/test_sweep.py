@@ -297,6 +297,7 @@ def test_table_takes_string_metrics_and_outcome(tmp_path):
     assert list(frame["metric.beta"][:2]) == [1.5, 2.5] and frame["resolution.nx"].tolist() == [16, 20, 24]
 
 
+@pytest.mark.slow  # about 15 s alone, 37 s on a busy machine: the suite keeps under five minutes
 def test_unstable_point_is_recorded_and_rerun_only_with_retry_failed(tmp_path):
     """A point that goes unstable (a fixed dt far too large) is in the table as such, exit 3;
     the same command leaves it alone; --retry-failed runs it again."""
