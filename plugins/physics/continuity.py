@@ -47,6 +47,9 @@ class ContinuityConfig(PluginConfig):
                             "(Hu & Adams 2006) instead of the integrated continuity; auto: the gases an "
                             "evaporating liquid feeds (D_vapour > 0 next to a phase with h_v > 0, a body "
                             "sets a temperature), whose particles gain mass; [] for none")
+    axis_blend: float = F(2.0, ge=0.0, le=4.0,
+                          description="axisymmetric runs: u_r/r is blended with du_r/dr nearer the axis than "
+                                      "axis_blend h (0: plain u_r/r)")
     sound_speed_rule: Literal["common_speed", "common_stiffness"] = F(
         "common_stiffness", description="auto sound speeds: common_speed, c = factor U_ref in every phase; "
                                     "common_stiffness, c_k = sqrt(B / rho_k) with B = rho_heavy (factor U_ref)^2")
@@ -120,9 +123,33 @@ def delta_sph(a, b, r, f, rx, ry, rz, dim, m, rho, phase, c, rho0, delta, eta2, 
     return delta * h * c[ka] * (2.0 * drho_ab * f * r2 / ((r2 + eta2) * rho[b]) * m[b])
 
 
+@njit(inline="always")
+def radial_gradient_u_r(a, b, f, rx, m, rho, u):
+    """du_r/dr at a: sum_b V_b (u_r,b - u_r,a) dW_ab/dr_a (mirror particles included)."""
+    return m[b] / rho[b] * f * rx * (u[b, 0] - u[a, 0])
+
+
+@njit(inline="always")
+def hoop_divergence(a, acc, x, u, rho, phase, summed, r_axis, rate_rho):
+    """Axisymmetric runs: the hoop part of the divergence, drho/dt -= rho u_r / r (the planar
+    pair sums give rho (du_r/dr + du_z/dz); sphkit.axisymmetric). Nearer the axis than
+    r_axis, u_r / r is blended with its limit on the axis, du_r/dr (L'Hopital), in proportion
+    r / r_axis: 1/r amplifies a single particle's u_r, and on the first column of particles
+    (r = dx/2) that fed back into an instability (docs/axisymmetric.md)."""
+    if summed[phase[a]]:
+        return
+    r = x[a, 0]
+    hoop = u[a, 0] / r
+    if r < r_axis:
+        s = r / r_axis
+        hoop = s * hoop + (1.0 - s) * acc[0]
+    rate_rho[a] -= rho[a] * hoop
+
+
 class Continuity(Physics):
     name = "continuity"
     stage = "density"
+    axisymmetric = True
     summary = "density from the continuity equation; pressure from p = c^2 (rho - rho_r) + p_r"
     Config = ContinuityConfig
     provides = ("c", "p_r", "fed")
@@ -280,13 +307,16 @@ class Continuity(Physics):
         if scene.n_wall:
             terms.append(PairTerm("wall_divergence", "fluid-wall", into=("rate:rho",),
                                   pair=wall_volume_divergence if volume else wall_mass_divergence))
+        if scene.axisymmetric:
+            terms.append(PairTerm("hoop_divergence", "fluid-fluid", pair=radial_gradient_u_r, sums=1,
+                                  finish=hoop_divergence, writes=("rate:rho",), args=("summed", "r_axis")))
         return terms
 
     def pair_args(self, sim):
         names = list(sim.phases.names)
         summed = set(self.summed_phases(sim.scene))
         return {"summed": np.array([n in summed for n in names], dtype=np.bool_),
-                "w0": w_self(sim.kernel, sim.dim, sim.h),
+                "w0": w_self(sim.kernel, sim.dim, sim.h), "r_axis": self.config.axis_blend * sim.h,
                 "delta": self.config.delta, "eta2": self.config.eta * sim.h ** 2, "g": sim.gravity}
 
     def dt_limit(self, sim):

@@ -178,6 +178,23 @@ def gravity(a, dim, g, rate_u):
         rate_u[a, d] += g[d]
 
 
+@njit(inline="always")
+def radial_velocity_gradient(a, b, f, rx, m, rho, u):
+    """(du_r/dr, du_z/dr) at a: sum_b V_b (u_b - u_a) dW_ab/dr_a (planar areas V = m/rho)."""
+    s = m[b] / rho[b] * f * rx
+    return s * (u[b, 0] - u[a, 0]), s * (u[b, 1] - u[a, 1])
+
+
+@njit(inline="always")
+def hoop_viscosity(a, acc, x, u, rho, phase, mu, rate_u):
+    """Axisymmetric runs: the hoop parts of the vector Laplacian that the planar term misses,
+    (mu_a / rho_a) ((1/r) du_r/dr - u_r / r^2, (1/r) du_z/dr)."""
+    r = x[a, 0]
+    nu = mu[phase[a]] / rho[a]
+    rate_u[a, 0] += nu * (acc[0] - u[a, 0] / r) / r
+    rate_u[a, 1] += nu * acc[1] / r
+
+
 @njit(cache=True)
 def max_norm(v, mobile):
     n, dim = v.shape
@@ -186,13 +203,14 @@ def max_norm(v, mobile):
         s = 0.0
         for d in range(dim):
             s += v[i, d] * v[i, d]
-        m2 = max(m2, s if mobile[i] else 0.0)
+        m2 = max(m2, s if mobile[i] == 1 else 0.0)  # fluid; not walls, not mirror particles
     return np.sqrt(m2)
 
 
 class Momentum(Physics):
     name = "momentum"
     stage = "forces"
+    axisymmetric = True
     summary = "pressure gradient, artificial and laminar viscosity, gravity"
     Config = MomentumConfig
     requires = ("p_r",)
@@ -284,6 +302,9 @@ class Momentum(Physics):
                                   pair=hu_adams_wall if multiphase else single_phase_wall,
                                   args=common + (("g", "wall_own") if multiphase else ("form",))))
         terms.append(PairTerm("gravity", "fluid", finish=gravity, writes=("rate:u",), args=("g",)))
+        if scene.axisymmetric and any((p.get("mu") or 0.0) > 0 for p in scene.phases.values()):
+            terms.append(PairTerm("hoop_viscosity", "fluid-fluid", pair=radial_velocity_gradient, sums=2,
+                                  finish=hoop_viscosity, writes=("rate:u",), args=("mu",)))
         return terms
 
     def pair_args(self, sim):

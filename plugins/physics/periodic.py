@@ -21,6 +21,7 @@ def wrap(x, lo, length, axes):
 class Periodic(Physics):
     name = "periodic"
     stage = "topology"
+    axisymmetric = True  # z may be periodic; r cannot (the case refuses it)
     summary = "wrap positions on periodic axes"
 
     @classmethod

@@ -33,6 +33,8 @@ class SurfaceTensionConfig(PluginConfig):
                                 description="|n| h above which a particle is on the interface")
     weighting: str = F("heavy", pattern="^(heavy|symmetric)$",
                        description="heavy: the force acts on the liquid side; symmetric: plain CSF")
+    hoop_curvature: bool = F(True, description="axisymmetric runs: the azimuthal curvature -n_r/r (false only "
+                                               "to verify that the tests detect its absence)")
 
 
 @njit(inline="always")
@@ -174,9 +176,23 @@ def curvature_force(a, acc, dim, rho, st_valid, st_grad, st_kappa, rate_u, sigma
         rate_u[a, d] += sigma * kap * st_grad[a, d] / rho[a]
 
 
+@njit(inline="always")
+def hoop_curvature(a, x, rho, st_valid, st_unit, st_grad, st_kappa, rate_u, sigma):
+    """Axisymmetric runs: the second principal curvature, from the azimuthal direction,
+    kappa += -n_r / r (n the unit normal into the liquid: a sphere has n_r / r = -1/R, so
+    kappa = 1/R + 1/R); adds its sigma kappa_2 grad_w / rho to the acceleration."""
+    if not st_valid[a]:
+        return
+    k2 = -st_unit[a, 0] / x[a, 0]
+    st_kappa[a] += k2
+    rate_u[a, 0] += sigma * k2 * st_grad[a, 0] / rho[a]
+    rate_u[a, 1] += sigma * k2 * st_grad[a, 1] / rho[a]
+
+
 class SurfaceTension(Physics):
     name = "surface_tension"
     stage = "interface"
+    axisymmetric = True
     summary = "CSF surface tension weighted toward the heavy phase; static contact angle at walls"
     Config = SurfaceTensionConfig
     provides = ("contact_angle_deg",)
@@ -222,7 +238,11 @@ class SurfaceTension(Physics):
                            args=("colour", "heavy", "thr", "cos_t", "sin_t", "wetting"))
         curvature = PairTerm("curvature", "fluid-fluid", pair=divergence_sums, sums=18,
                              finish=curvature_force, writes=("st_kappa", "rate:u"), args=("sigma",))
-        return [normals, curvature]
+        terms = [normals, curvature]
+        if scene.axisymmetric and self.config.hoop_curvature:
+            terms.append(PairTerm("hoop_curvature", "fluid", finish=hoop_curvature,
+                                  writes=("st_kappa", "rate:u"), args=("sigma",)))
+        return terms
 
     def pair_args(self, sim):
         return {"colour": self.colour, "heavy": self.config.weighting == "heavy",

@@ -62,6 +62,7 @@ def wall_values(a, acc, dim, u, p, u_bc, rho_wall, rho0, c, p_r, p_floor, clamp,
 class Walls(Physics):
     name = "walls"
     stage = "boundary"
+    axisymmetric = True  # wall bodies reach across the axis (lo r < 0); fixed, not mirrored
     summary = "fixed dummy-particle walls: pressure extrapolation, no-slip by mirrored velocity"
     Config = WallsConfig
 

@@ -6,7 +6,7 @@ the case gives `radius`; sigma and mu of the drop's phase):
                      (sqrt(5/3 <..>) in 3D), against R (an unrelaxed square reads 2.3 % high)
   shape_deviation    std of the outermost particles' distances from x_c, over R (a square: 0.1)
   pressure_jump      mean p inside |x - x_c| < R/2 minus mean p of the gas beyond R + 3h,
-                     against sigma/R (2D) or 2 sigma/R (3D), averaged over the second half of
+                     against sigma/R (2D) or 2 sigma/R (3D and axisymmetric), averaged over the second half of
                      the run (sampled every `jump_every` steps): started from a uniform pressure,
                      a low-viscosity drop breathes slowly and the value at one instant swings
                      by +-15 % (water drop at rest, 20 per diameter); `pressure_jump_end` is
@@ -15,6 +15,8 @@ the case gives `radius`; sigma and mu of the drop's phase):
   spurious_speed_drop  the same over the drop's own particles (the gas's speeds excluded)
   escaped_particles  drop particles farther than R + 3 dx from x_c (reference 0)
   centroid_drift     |x_c(t_end) - x_c(0)| / R
+Axisymmetric runs: m is the ring mass, so m/rho is the ring volume; the centre is (0, z_c),
+averages are ring-mass weighted, and the sphere's formulas apply.
 Series: kinetic energy and the largest speed against time.
 """
 from __future__ import annotations
@@ -44,12 +46,24 @@ def volume_radius(volumes: np.ndarray, dim: int) -> float:
     return math.sqrt(v / math.pi) if dim == 2 else (3.0 * v / (4.0 * math.pi)) ** (1.0 / 3.0)
 
 
-def shape_metrics(x: np.ndarray, m: np.ndarray, volumes: np.ndarray, dim: int, dx: float) -> tuple[float, float, float]:
-    """(R from the volume, radius from the second moment, std of the outer particles' distances / R)."""
+def centre(x: np.ndarray, m: np.ndarray, axisymmetric: bool = False) -> np.ndarray:
+    """Mass centre; in an axisymmetric run (r, z) it lies on the axis, (0, z_c) (ring masses)."""
     xc = np.average(x, axis=0, weights=m)
+    if axisymmetric:
+        xc[0] = 0.0
+    return xc
+
+
+def shape_metrics(x: np.ndarray, m: np.ndarray, volumes: np.ndarray, dim: int, dx: float,
+                  axisymmetric: bool = False) -> tuple[float, float, float]:
+    """(R from the volume, radius from the second moment, std of the outer particles' distances / R).
+    Axisymmetric: volumes are ring volumes, the moment a ring-mass average, the sphere's formulas."""
+    xc = centre(x, m, axisymmetric)
     d = np.linalg.norm(x - xc, axis=1)
+    if axisymmetric:
+        dim = 3
     R = volume_radius(volumes, dim)
-    moment = float(np.mean(d ** 2))
+    moment = float(np.average(d ** 2, weights=m)) if axisymmetric else float(np.mean(d ** 2))
     radius = math.sqrt(2.0 * moment) if dim == 2 else math.sqrt(5.0 / 3.0 * moment)
     outer = d > radius - 1.5 * dx
     return R, radius, float(np.std(d[outer]) / R) if outer.any() else float("nan")
@@ -62,9 +76,11 @@ class DropCheck(Physics):
     summary = "drop shape, Laplace pressure, spurious currents and stability"
     Config = DropCheckConfig
     phase_config = ("phase",)
-
+    axisymmetric = True  # ring volumes m/rho, the sphere's radius and jump 2 sigma / R
 
     def setup(self, sim):
+        self.axi = sim.scene.axisymmetric
+        self.dim3 = 3 if self.axi else sim.dim  # the dimension of the drop's geometry
         self.k = self.phase_index(sim, self.config.phase)
         self.x0 = self._centroid(sim)
         self.t, self.e, self.v = [], [], []
@@ -79,7 +95,7 @@ class DropCheck(Physics):
     def _centroid(self, sim):
         sel = self._drop(sim)
         P = sim.particles
-        return np.average(P["x"][sel], axis=0, weights=P["m"][sel])
+        return centre(P["x"][sel], P["m"][sel], self.axi)
 
     def after_step(self, sim):
         P = sim.particles
@@ -96,13 +112,13 @@ class DropCheck(Physics):
         P = sim.particles
         drop = self._drop(sim)
         if R is None:
-            R = self.config.radius or volume_radius(P["m"][drop] / P["rho"][drop], sim.dim)
+            R = self.config.radius or volume_radius(P["m"][drop] / P["rho"][drop], self.dim3)
         d = np.linalg.norm(P["x"] - self._centroid(sim), axis=1)
         inside = drop & (d < 0.5 * R)
         gas = (P["mobile"] == 1) & (P["phase"] != self.k) & (d > R + 3 * sim.h)
         jump = float(P["p"][inside].mean() - P["p"][gas].mean()) if inside.any() and gas.any() else float("nan")
         sigma = sim.scene.phases[self.config.phase].get("sigma") or 0.0
-        return jump, (sigma / R if sim.dim == 2 else 2 * sigma / R)
+        return jump, (sigma / R if self.dim3 == 2 else 2 * sigma / R)
 
     def diagnostics(self, sim):
         c = self.config
@@ -113,13 +129,13 @@ class DropCheck(Physics):
         xc = self._centroid(sim)
         d = np.linalg.norm(P["x"] - xc, axis=1)
         R_vol, radius, shape = shape_metrics(P["x"][drop], P["m"][drop], P["m"][drop] / P["rho"][drop],
-                                             sim.dim, sim.dx)
+                                             sim.dim, sim.dx, self.axi)
         R = c.radius if c.radius is not None else R_vol
         shape *= R_vol / R
         jump_end, jump_ref = self._jump(sim, R)
         tj, pj = np.array(self.jumps + [(sim.t, jump_end)]).T
         jump = float(np.nanmean(pj[tj >= 0.5 * sim.t]))
-        speed = float(np.linalg.norm(P["u"][P["mobile"] == 1], axis=1).max())
+        speed = float(np.linalg.norm(P["u"][P["mobile"] == 1], axis=1).max())  # not mirror particles
         speed_drop = float(np.linalg.norm(P["u"][drop], axis=1).max())
         scale = mu / sigma if sigma > 0 and mu > 0 else float("nan")
         spurious, spurious_drop = speed * scale, speed_drop * scale

@@ -90,6 +90,7 @@ class Scene:
     t_end: float
     phase_extent: dict[str, np.ndarray] = field(default_factory=dict)  # bounding box size per fluid phase
     fall_height: float = 0.0  # along gravity: from the highest fluid to the lowest point of domain or walls [m]
+    axisymmetric: bool = False  # (r, z) coordinates, the axis at r = 0 (dim is 2; sphkit.axisymmetric)
 
     def values(self, name: str) -> np.ndarray | None:
         """Initial values the bodies give for a field, or None if none does."""
@@ -170,6 +171,9 @@ class Physics:
     optional: ClassVar[tuple[str, ...]] = ()
     #: names of its config fields that name a phase (checked against the case at plan time)
     phase_config: ClassVar[tuple[str, ...]] = ()
+    #: whether it is written for axisymmetric runs (its hoop terms, ring masses); a physics
+    #: without them is refused in an axisymmetric case rather than run with planar equations
+    axisymmetric: ClassVar[bool] = False
     #: particle fields it reads outside its pair terms (checked at plan time: a probe must
     #: not find at its first step that the field it measures is not allocated)
     reads: ClassVar[tuple[str, ...]] = ()

@@ -144,7 +144,9 @@ class CaseBase(Strict):
 
     name: str = Field(description="short case name, used in outputs")
     description: str = ""
-    dimension: Literal[1, 2, 3]
+    dimension: Literal[1, 2, 3, "axisymmetric"] = Field(
+        description="1, 2, 3, or axisymmetric: (r, z) in the first two coordinates, the axis at r = 0 "
+                    "(docs/axisymmetric.md)")
     parameters: dict[str, float] = Field(default_factory=dict,
                                          description="names usable in expressions")
     domain: Domain
@@ -164,9 +166,21 @@ class CaseBase(Strict):
         """Phase name -> sphkit.materials.Material, as the backends resolved them."""
         return self._materials
 
+    @property
+    def axisymmetric(self) -> bool:
+        """(r, z) with the axis at r = 0: 2D kernels and pair lists, ring masses (sphkit.axisymmetric)."""
+        return self.dimension == "axisymmetric"
+
+    @property
+    def ndim(self) -> int:
+        """Number of coordinates: 2 for an axisymmetric case."""
+        return 2 if self.dimension == "axisymmetric" else int(self.dimension)
+
     @model_validator(mode="after")
     def _consistent(self):
-        d = self.dimension
+        d = self.ndim
+        if self.axisymmetric:
+            self._check_axis()
         if len(self.domain.lo) != d:
             raise ValueError(f"domain.lo has {len(self.domain.lo)} entries; dimension is {d}")
         if self.gravity is not None and len(self.gravity) != d:
@@ -183,9 +197,23 @@ class CaseBase(Strict):
                 raise ValueError(f"bodies.{i}.phase {b.phase!r} is not in phases ({', '.join(phases)})")
             if b.role == "fluid" and b.phase is None:
                 raise ValueError(f"bodies.{i}: a fluid body needs a phase (one of {', '.join(phases)})")
-            if (b.shape == "circle" and d != 2) or (b.shape == "sphere" and d != 3):
+            if self.axisymmetric:
+                if b.shape == "sphere" and b.center[0] != 0.0:
+                    raise ValueError(f"bodies.{i}.center: an axisymmetric sphere is centred on the axis "
+                                     f"(r = center[0] = 0; got {b.center[0]}); a circle off the axis is a torus")
+            elif (b.shape == "circle" and d != 2) or (b.shape == "sphere" and d != 3):
                 raise ValueError(f"bodies.{i}: shape {b.shape} does not fit dimension {d}")
         return self
+
+    def _check_axis(self) -> None:
+        """The axis r = 0 is the domain's lower r bound, and r is not periodic."""
+        if len(self.domain.lo) != 2:
+            raise ValueError(f"domain.lo has {len(self.domain.lo)} entries; an axisymmetric case has two (r, z)")
+        if self.domain.lo[0] != 0.0:
+            raise ValueError(f"domain.lo.0: dimension axisymmetric puts the axis at r = 0, so the domain's "
+                             f"lower r bound must be 0 (got {self.domain.lo[0]})")
+        if self.domain.periodic and self.domain.periodic[0]:
+            raise ValueError("domain.periodic.0: r cannot be periodic in an axisymmetric case")
 
     @property
     def dx(self) -> float:

@@ -33,7 +33,7 @@ def measure(rho, phase, mobile, rho0, x, lo, hi, bounded, u, c):
     mach2 = 0.0
     n, dim = x.shape
     for i in range(n):
-        if not mobile[i]:
+        if mobile[i] != 1:  # walls and mirror particles
             continue
         d = abs(rho[i] / rho0[phase[i]] - 1.0)
         if d > dev:
@@ -62,7 +62,7 @@ def inside_walls(offsets, idx, r, mobile, depth):
     surface (also a wall inside the domain, which the outside count cannot see)."""
     count = 0
     for a in range(mobile.size):
-        if not mobile[a]:
+        if mobile[a] != 1:
             continue
         for k in range(offsets[a], offsets[a + 1]):
             if not mobile[idx[k]] and r[k] < depth:
@@ -88,7 +88,7 @@ class Guards:
 
     @classmethod
     def for_case(cls, case, stream=sys.stderr) -> "Guards":
-        dim = case.dimension
+        dim = case.ndim
         periodic = list(case.domain.periodic or [False] * dim)
         return cls(np.array(case.domain.lo, float), np.array(case.domain.hi, float),
                    np.array([0 if p else 1 for p in periodic], np.int8), stream)

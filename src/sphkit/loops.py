@@ -255,13 +255,15 @@ def generate(uses: list[TermUse], dim: int, kernel: int, periodic: tuple[bool, .
     body.append(f"{I1}for a in {'prange' if parallel else 'range'}(n):")
     for nm in all_accs:
         body.append(f"{I2}{nm} = 0.0")
+    # a is fluid (1) or wall (0); an axisymmetric run's mirror particles (2) are never a:
+    # they take their originals' values between the passes (sphkit.axisymmetric)
     if fluid_block and wall_block:
-        body.append(f"{I2}if F_mobile[a] != 0:")
+        body.append(f"{I2}if F_mobile[a] == 1:")
         body += fluid_block
-        body.append(f"{I2}else:")
+        body.append(f"{I2}elif F_mobile[a] == 0:")
         body += wall_block
     elif fluid_block:
-        body.append(f"{I2}if F_mobile[a] != 0:")
+        body.append(f"{I2}if F_mobile[a] == 1:")
         body += fluid_block
     else:
         body.append(f"{I2}if F_mobile[a] == 0:")
@@ -385,6 +387,11 @@ class CompiledPass:
     def terms(self) -> list[str]:
         return [u.bound.label for u in self.uses]
 
+    @property
+    def field_names(self) -> list[str]:
+        """The particle fields this pass reads or writes (and the ones every pair loop reads)."""
+        return sorted({s.name for s in self.sources if s.kind == "field"} | {"x", "phase"})
+
     def __call__(self, sim, plugin_args: dict[str, dict[str, Any]]) -> None:
         P, nb = sim.particles, sim.nbrs
         values = []
@@ -414,8 +421,12 @@ class Loops:
 
     passes: dict[str, list[CompiledPass]] = field(default_factory=dict)
 
-    def run(self, hook: str, sim, plugin_args) -> None:
+    def run(self, hook: str, sim, plugin_args, before=None) -> None:
+        """Every pass of a hook in order; `before(pass)` runs ahead of each (the axisymmetric
+        mirror particles take their originals' values there)."""
         for p in self.passes.get(hook, ()):
+            if before is not None:
+                before(p)
             p(sim, plugin_args)
 
     def has(self, hook: str) -> bool:

@@ -73,7 +73,7 @@ def kinetic_energy_and_max_speed(m, u, mobile):
     e = 0.0
     v2 = 0.0
     for i in range(m.size):
-        if mobile[i]:
+        if mobile[i] == 1:  # fluid (not walls, not mirror particles)
             s = 0.0
             for d in range(u.shape[1]):
                 s += u[i, d] * u[i, d]

@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 from pydantic import ValidationError
 
 from .api import STAGES, Physics, PluginConfig, Scene
+from .axisymmetric import ALIASES, AXIS_FIELDS
 from .kernels import kernel_id
 from .loops import build_loops
 from .particles import CORE_FIELDS, Field
@@ -109,7 +110,7 @@ def providers(offers: dict[str, Offer], scene: Scene) -> dict[str, list[str]]:
 
 def check_contracts(physics: list[Physics], scene: Scene, fields: dict[str, Field],
                     phase_constants: set[str], dim: int, kernel: int, periodic,
-                    hints: dict[str, list[str]] | None = None) -> list:
+                    hints: dict[str, list[str]] | None = None, aliases: dict[str, str] | None = None) -> list:
     """Every name a plugin reads is provided by someone, every field it writes is its own.
     Returns the pass layout (label, terms); raises ValueError naming the plugin otherwise."""
     core = {f.name for f in CORE_FIELDS}
@@ -142,7 +143,7 @@ def check_contracts(physics: list[Physics], scene: Scene, fields: dict[str, Fiel
             if not w.startswith("rate:") and w not in own[b.plugin]:
                 raise ValueError(f"physics.{b.plugin}: pair term {b.term.name!r} writes {w!r}, a field "
                                  "it does not declare in fields(); a plugin writes only its own fields")
-    ns = Namespace(fields, {n for n, f in fields.items() if f.integrated}, provided, hints or {})
+    ns = Namespace(fields, {n for n, f in fields.items() if f.integrated}, provided, hints or {}, aliases)
     _, layout = build_loops(bound, ns, field_widths(fields, dim), dim, kernel, periodic, compile=False)
     return [(label, [u.bound.label for u in group]) for label, group in layout]
 
@@ -224,6 +225,12 @@ def make_plan(case, offers: dict[str, Offer]) -> Plan:
             d.active = False
             d.reason = f"it acts on {', '.join(missing)}, which no active physics integrates"
     fields = _declared_fields(active, scene)
+    aliases = None
+    if case.axisymmetric:
+        check_axisymmetric(active)
+        for f in AXIS_FIELDS:
+            fields.setdefault(f.name, f)
+        aliases = ALIASES
     estimates = [e for e in (p.declared.dt_estimate(scene) for p in active) if e]
     dt = min(estimates) * case.time.cfl if estimates else None
     if case.time.dt != "auto":
@@ -233,18 +240,28 @@ def make_plan(case, offers: dict[str, Offer]) -> Plan:
     all_fields = {f.name: f for f in CORE_FIELDS}
     all_fields.update(fields)
     phase_constants = {k for props in scene.phases.values() for k in props}
-    periodic = tuple(case.domain.periodic or [False] * case.dimension)
+    periodic = tuple(case.domain.periodic or [False] * case.ndim)
     check_output_fields(case.output, all_fields)
     passes = check_contracts([a.declared for a in active], scene, all_fields, phase_constants,
-                             case.dimension, kernel_id(case.resolution.kernel), periodic,
-                             providers(offers, scene))
+                             case.ndim, kernel_id(case.resolution.kernel), periodic,
+                             providers(offers, scene), aliases)
     return Plan(case, scene, layout, decisions, active, list(fields.values()), dt, passes)
+
+
+def check_axisymmetric(active: list[ActivePhysics]) -> None:
+    """Every active physics must have its axisymmetric form (hoop terms, ring masses); one
+    without would run the planar equations of a cylinder, so it is refused by name."""
+    missing = [f"{a.cls.section}.{a.cls.name}" for a in active if not a.cls.axisymmetric]
+    if missing:
+        raise ValueError(f"dimension axisymmetric: {', '.join(missing)} has no axisymmetric form yet "
+                         "(docs/axisymmetric.md, what does not work yet); disable it "
+                         "(enabled: false) or run the case in 2D or 3D")
 
 
 def format_plan(plan: Plan) -> str:
     """What `sphkit check` prints."""
     c, s = plan.case, plan.scene
-    lines = [f"case {c.name}: {c.dimension}D, dx = {c.dx:.4g} m, h = {c.h:.4g} m "
+    lines = [f"case {c.name}: {'axisymmetric (r, z)' if c.axisymmetric else f'{c.dimension}D'}, dx = {c.dx:.4g} m, h = {c.h:.4g} m "
              f"({c.resolution.h_over_dx:g} dx, {c.resolution.kernel} kernel)",
              f"particles: {plan.n_particles} ({s.n_fluid} fluid, {s.n_wall} wall); "
              f"fluid phases: {', '.join(s.fluid_phases) or 'none'}"]

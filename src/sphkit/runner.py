@@ -203,7 +203,7 @@ def _run(plan: Plan, out: Path, quiet: bool, state: dict | None = None, callback
     def picture(tag: str) -> None:
         pics.mkdir(exist_ok=True)
         snapshot(pics / f"{tag}.png", sim.particles, sim.phases.names, sim.t, oc.color_by,
-                 sim.dx, title=case.name)
+                 sim.dx, title=case.name, axisymmetric=case.axisymmetric)
 
     if state is None:
         result.write(sim.particles, sim.t, sim.step)
@@ -272,7 +272,7 @@ def _run(plan: Plan, out: Path, quiet: bool, state: dict | None = None, callback
         "case": case.name,
         "status": status,
         "message": message,
-        "dimension": sim.dim,
+        "dimension": case.dimension,
         "dx": sim.dx,
         "h": sim.h,
         "kernel": case.resolution.kernel,
@@ -295,6 +295,10 @@ def _run(plan: Plan, out: Path, quiet: bool, state: dict | None = None, callback
         "guards": guards.summary(),
         "versions": versions(),
     }
+    if sim.axis is not None:  # real particles that crossed the axis and were put back
+        summary["axis_reflections"] = sim.axis.reflections
+        summary["particles"] = int(np.sum(sim.particles["mobile"] != 2))
+        summary["mirror_particles"] = int(np.sum(sim.particles["mobile"] == 2))
     (out / "summary.json").write_text(json.dumps(_finite(summary), indent=2) + "\n")
     result.write_attrs(status=status, summary=json.dumps(_finite(summary)))
     if oc.pictures and status == "completed":

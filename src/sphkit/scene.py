@@ -91,7 +91,7 @@ class Layout:
 
 def _check_size(case, body, i: int) -> None:
     """Refuse, before allocating it, a body that would hold more than resolution.max_particles."""
-    dx, dim = case.dx, case.dimension
+    dx, dim = case.dx, case.ndim
     if body.lo is not None and body.hi is not None:
         extent = np.abs(np.array(body.hi, float) - np.array(body.lo, float)) + 2 * body.layers * dx
     else:
@@ -110,7 +110,7 @@ def build_layout(case) -> Layout:
     A later body replaces the particles of earlier bodies in its region, so a drop can be
     placed inside a gas that fills the domain.
     """
-    dim, dx = case.dimension, case.dx
+    dim, dx = case.ndim, case.dx
     anchor = np.array(case.domain.lo, float)
     phase_names = list(case.phases)
     params = dict(case.parameters)
@@ -190,6 +190,14 @@ def fall_height(layout: Layout, fluid: np.ndarray, gravity: np.ndarray, domain, 
     return float(np.max(coord) + 0.5 * dx - bottom)
 
 
+def _extent(x: np.ndarray, dx: float, axisymmetric: bool) -> np.ndarray:
+    """Size of the bounding box of particles x; an axisymmetric body spans -r_max..r_max."""
+    extent = np.ptp(x, axis=0) + dx
+    if axisymmetric:
+        extent[0] = 2.0 * float(np.max(np.abs(x[:, 0]))) + dx
+    return extent
+
+
 def make_scene(case, layout: Layout) -> Scene:
     """Summarise what the case puts in the domain, for the plugins' needed() decisions."""
     fluid = layout.mobile == 1
@@ -198,19 +206,20 @@ def make_scene(case, layout: Layout) -> Scene:
     if "u" in layout.initial and fluid.any():
         u = np.nan_to_num(layout.initial["u"][fluid])
         speed = float(np.sqrt((u ** 2).sum(axis=1)).max())
-    extent = np.ptp(layout.x[fluid], axis=0) + case.dx if fluid.any() else np.zeros(case.dimension)
+    axi = case.axisymmetric
+    extent = _extent(layout.x[fluid], case.dx, axi) if fluid.any() else np.zeros(case.ndim)
     sections = {f"physics.{k}" for k, v in case.physics if v is not None}
     sections |= {f"analysis.{k}" for k, v in case.analysis if v is not None}
-    periodic = tuple(case.domain.periodic or [False] * case.dimension)
-    gravity = np.array(case.gravity or [0.0] * case.dimension, float)
+    periodic = tuple(case.domain.periodic or [False] * case.ndim)
+    gravity = np.array(case.gravity or [0.0] * case.ndim, float)
     return Scene(
-        dim=case.dimension, dx=case.dx, h=case.h, kernel=case.resolution.kernel,
+        dim=case.ndim, dx=case.dx, h=case.h, kernel=case.resolution.kernel,
         phases={k: v.model_dump() for k, v in case.phases.items()},
         fluid_phases=sorted({names[i] for i in np.unique(layout.phase[fluid])}),
         n_fluid=int(fluid.sum()), n_wall=int((~fluid).sum()), periodic=periodic,
         gravity=gravity, fall_height=fall_height(layout, fluid, gravity, case.domain, case.dx),
         max_speed=speed, fluid_extent=extent, initial=layout.initial, sections=sections,
-        t_end=case.time.t_end,
-        phase_extent={names[k]: np.ptp(layout.x[fluid & (layout.phase == k)], axis=0) + case.dx
+        t_end=case.time.t_end, axisymmetric=case.axisymmetric,
+        phase_extent={names[k]: _extent(layout.x[fluid & (layout.phase == k)], case.dx, axi)
                       for k in np.unique(layout.phase[fluid])},
     )

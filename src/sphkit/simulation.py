@@ -8,6 +8,7 @@ import numpy as np
 import pluggy
 
 from . import hookspecs, threads
+from .axisymmetric import ALIASES, Axis, ring_masses
 from .integrator import Midpoint, speed_check
 from .kernels import SUPPORT_RADIUS, kernel_id
 from .loops import Loops, build_loops
@@ -66,7 +67,7 @@ class Simulation:
     def __init__(self, plan: Plan):
         case, scene, layout = plan.case, plan.scene, plan.layout
         self.plan, self.case, self.scene = plan, case, scene
-        self.dim, self.dx, self.h = case.dimension, case.dx, case.h
+        self.dim, self.dx, self.h = case.ndim, case.dx, case.h
         self.kernel = kernel_id(case.resolution.kernel)
         self.gravity = np.ascontiguousarray(scene.gravity, dtype=float)
         self.phases = PhaseTable(scene.phases)
@@ -78,6 +79,8 @@ class Simulation:
         P["id"][:] = np.arange(n)
         P["rho"][:] = self.phases["rho0"][layout.phase]
         P["m"][:] = P["rho"] * self.dx ** self.dim
+        if case.axisymmetric:
+            P["m"][:] = ring_masses(P["x"], P["rho"], self.dx, P["mobile"])
         for name, values in layout.initial.items():
             if name in P:
                 target = P[name]
@@ -86,6 +89,7 @@ class Simulation:
         skin = case.resolution.neighbor_skin * self.h
         self.grid = self._grid(SUPPORT_RADIUS * self.h + skin)
         self.nbrs = NeighborList(self.dim, self.kernel, self.h, self.grid, skin=skin)
+        self.axis = Axis(SUPPORT_RADIUS * self.h, skin) if case.axisymmetric else None
         self.next_id = n
         self.tuner = threads.Tuner()
         self.integrator = Midpoint(P)
@@ -129,16 +133,22 @@ class Simulation:
     def setup(self) -> None:
         """The pair list at the initial positions (so that a plugin's setup may read it), the
         plugins' setup (in stage order), then the generated loops of their pair terms."""
+        if self.axis is not None:
+            self.axis.planar_masses(self.particles)
         self.nbrs.mobile = self.particles["mobile"]
         self.nbrs.update(self.particles["x"])
         self.hook.sphkit_setup(sim=self)
+        if self.axis is not None:  # the mirrors copy the values the plugins' setup gave
+            self.axis.add(self)
+            self.axis.refresh(self.particles)
         for phys in self.physics.values():
             for name in phys.provides:
                 if name not in self.phases and name not in self.shared:
                     raise RuntimeError(f"{phys.section}.{phys.name} declares that it provides {name!r} "
                                        "but did not set it in setup (sim.phases or sim.shared)")
         P = self.particles
-        ns = Namespace(P.fields, set(P.rates), set(self.phases.arrays))
+        ns = Namespace(P.fields, set(P.rates), set(self.phases.arrays),
+                       aliases=ALIASES if self.axis is not None else None)
         t0 = time.perf_counter()
         bound = bound_terms(list(self.physics.values()), self.scene)
         self._term_plugins = sorted({b.plugin for b in bound})
@@ -152,12 +162,18 @@ class Simulation:
 
     def _run_loops(self, hook: str) -> None:
         if self.loops.has(hook):
-            self.loops.run(hook, self, self._pair_args())
+            before = None
+            if self.axis is not None:
+                P, axis = self.particles, self.axis
+                before = lambda p: axis.refresh(P, p.field_names)  # noqa: E731
+            self.loops.run(hook, self, self._pair_args(), before)
 
     def evaluate(self) -> None:
         """Neighbours, derived quantities and all rates at the current state."""
         P = self.particles
         t0 = time.perf_counter()
+        if self.axis is not None:  # mirror particles at the (predicted) positions
+            self.axis.refresh(P, ("x", "u"))
         # no relation pairs two walls: the list leaves wall-wall pairs out (hand-written
         # loops see fluid-fluid, fluid-wall and wall-fluid pairs)
         self.nbrs.mobile = P["mobile"]  # a reference: resize may have replaced the array
@@ -172,6 +188,9 @@ class Simulation:
 
     def after_step(self) -> None:
         """The after_step passes (on the pair list updated to the new positions), then hooks."""
+        if self.axis is not None:  # no particle crosses the axis; mirrors follow their originals
+            self.axis.reflect(self.particles)
+            self.axis.refresh(self.particles)
         if self.loops.has("after_step"):
             t0 = time.perf_counter()
             self.nbrs.update(self.particles["x"])
@@ -186,9 +205,14 @@ class Simulation:
 
     def reorder(self) -> None:
         """Sort particles by cell for memory locality (every declared field moves along)."""
+        if self.axis is not None:  # mirror particles are made again after the sort
+            self.axis.remove(self)
         perm = self.nbrs.sort_order(self.particles["x"]).copy()
         self.particles.reorder(perm)
         self.nbrs.invalidate()
+        if self.axis is not None:
+            self.axis.add(self)
+            self.axis.refresh(self.particles)
 
     def resize(self, keep: np.ndarray, new: dict[str, np.ndarray] | None = None) -> np.ndarray:
         """Remove the particles where `keep` is False and append `new` rows (field -> values).
@@ -238,6 +262,8 @@ class Simulation:
                 self._last_reorder = self.step
                 if self.after_reorder is not None:  # a driver's hook: a checkpoint waits for this
                     self.after_reorder()
+        if self.axis is not None:
+            self.axis.maintain(self)
         self.integrator.begin_step(self)
         self.dt_stable = self.time_step()
         dt = min(self.dt_stable, t_stop - self.t)

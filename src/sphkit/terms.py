@@ -168,11 +168,13 @@ class Namespace:
     """What a term may read: the run's fields, rates, per-phase constants and its own args."""
 
     def __init__(self, fields: dict[str, Any], integrated: set[str], phase_constants: set[str],
-                 providers: dict[str, list[str]] | None = None):
+                 providers: dict[str, list[str]] | None = None, aliases: dict[str, str] | None = None):
         self.fields = fields
         self.integrated = integrated
         self.phase_constants = phase_constants
         self.providers = providers or {}
+        #: a field name a term reads -> the field it gets (axisymmetric runs: m -> m_planar)
+        self.aliases = aliases or {}
 
     def resolve(self, bound: BoundTerm, name: str, in_finish: bool) -> Source:
         t = bound.term
@@ -186,6 +188,8 @@ class Namespace:
             return Source("const", name)
         if name in t.args:
             return Source("arg", name, bound.plugin)
+        if name in self.aliases and self.aliases[name] in self.fields:
+            return Source("field", self.aliases[name])
         if name in self.fields:
             return Source("field", name)
         if in_finish and name.startswith("rate_") and name[5:] in self.integrated:

@@ -10,6 +10,7 @@ import h5py
 import numpy as np
 
 from .. import __version__
+from ..axisymmetric import GHOST
 
 
 def versions() -> dict[str, str]:
@@ -58,13 +59,14 @@ class ResultFile:
             g = f["snapshots"].create_group(name)
             g.attrs["time"] = t
             g.attrs["step"] = step
-            g.attrs["n"] = particles.n
             order = np.argsort(particles["id"], kind="stable")  # stable ids across snapshots
+            order = order[particles["mobile"][order] != GHOST]  # an axisymmetric run's mirrors are not written
+            g.attrs["n"] = order.size
             for key, arr in particles.arrays.items():
                 if self.fields is not None and key not in self.fields and key not in ("x", "id", "phase"):
                     continue
                 g.create_dataset(key, data=arr[order], compression="gzip", compression_opts=1)
-                shapes[key] = (arr.shape, arr.dtype)
+                shapes[key] = ((order.size,) + arr.shape[1:], arr.dtype)
         self.snapshots.append((name, t, step, shapes))
         return name
 

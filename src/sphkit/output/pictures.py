@@ -10,9 +10,36 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 
+class _Mirrored:
+    """The particles and their mirror images about the axis r = 0 (axisymmetric pictures look
+    like a cross-section of the drop through its axis); the code's own mirror particles are
+    left out, so each particle appears once on either side."""
+
+    def __init__(self, particles):
+        keep = np.nonzero(particles["mobile"] != 2)[0]
+        both = np.concatenate([keep, keep])
+        self.arrays = {}
+        for name in ("x", "u", "mobile", "phase"):
+            self.arrays[name] = particles[name][both].copy()
+        self.arrays["x"][keep.size:, 0] *= -1.0
+        self.arrays["u"][keep.size:, 0] *= -1.0
+        self.source, self.both, self.n_keep = particles, both, keep.size
+
+    def __getitem__(self, name):
+        if name not in self.arrays:
+            v = self.source[name][self.both].copy()
+            if v.ndim == 2 and name in ("st_unit", "st_grad", "u_bc"):
+                v[self.n_keep:, 0] *= -1.0
+            self.arrays[name] = v
+        return self.arrays[name]
+
+
 def snapshot(path: Path, particles, phase_names: list[str], t: float, color_by: str,
-             dx: float, title: str = "") -> None:
-    """Scatter of the particles (2D; the x-y plane of a 3D run, 1D as a line)."""
+             dx: float, title: str = "", axisymmetric: bool = False) -> None:
+    """Scatter of the particles (2D; the x-y plane of a 3D run, 1D as a line; an axisymmetric
+    run mirrored about its axis, r from -r_max to r_max)."""
+    if axisymmetric:
+        particles = _Mirrored(particles)
     x = particles["x"]
     fluid = particles["mobile"] == 1
     fig, ax = plt.subplots(figsize=(6.4, 5.2), dpi=110)
@@ -36,8 +63,8 @@ def snapshot(path: Path, particles, phase_names: list[str], t: float, color_by: 
             values, label = (np.linalg.norm(arr, axis=1) if arr.ndim > 1 else arr), color_by
         sc = ax.scatter(xy[fluid, 0], xy[fluid, 1], s=size, c=values, cmap="viridis", linewidths=0)
         fig.colorbar(sc, ax=ax, label=label, shrink=0.8)
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
+    ax.set_xlabel("r [m] (mirrored about the axis)" if axisymmetric else "x [m]")
+    ax.set_ylabel("z [m]" if axisymmetric else "y [m]")
     ax.set_title(f"{title}  t = {t:.4g} s".strip())
     fig.tight_layout()
     fig.savefig(path)
