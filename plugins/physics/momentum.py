@@ -42,16 +42,18 @@ from pydantic import Field as F
 from sphkit.api import Field, PairTerm, PhaseProperty, Physics, PluginConfig, hookimpl
 from sphkit.operators import component, dot_diff, dot_r
 
-FORMS = {"seed": 0, "monaghan": 1, "tic": 2, "hu_adams": 3}
+FORMS = {"seed": 0, "monaghan": 1, "tic": 2, "hu_adams": 3, "colagrossi": 4}
 #: default interface repulsion eps in p_int = eps sigma / R_L (measured choice;
 #: docs/interface.md)
 AUTO_REPULSION = 0.05
 
 
 class MomentumConfig(PluginConfig):
-    pressure_form: Literal["auto", "seed", "monaghan", "tic", "hu_adams"] = F(
+    pressure_form: Literal["auto", "seed", "monaghan", "tic", "hu_adams", "colagrossi"] = F(
         "auto", description="pressure and viscous terms: seed (p_a+p_b)/(rho_a rho_b), monaghan, tic, "
-                            "or hu_adams (multiphase volume form); auto: hu_adams with two fluid phases, else seed")
+                            "hu_adams (multiphase volume form), or colagrossi (multiphase, weighted by the "
+                            "neighbour's volume: Colagrossi & Landrini 2003); auto: with two fluid phases "
+                            "hu_adams (planar, 3D) or colagrossi (axisymmetric), else seed")
     alpha: float = F(0.0, ge=0.0, le=2.0, description="Monaghan artificial viscosity alpha")
     eta: float = F(0.01, gt=0.0, le=0.1, description="regulariser eta / h^2")
     interface_repulsion: float | None = F(
@@ -152,6 +154,51 @@ def hu_adams(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, al
 
 
 @njit(inline="always")
+def colagrossi(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, alpha, eta2, p_int):
+    """Multiphase form weighted by the neighbour's volume (Colagrossi & Landrini 2003):
+    du_a/dt = -(1/rho_a) sum_b V_b [(p_a + p_b + 2 p_int) F r_ab - 2 eta~_ab F u_ab] + Pi term.
+    Equal to hu_adams where neighbouring volumes are equal; where they differ it weights by
+    V_b, not (V_a^2 + V_b^2)/m_a. That matters in axisymmetric runs, where a ring particle's
+    planar volume follows 1/r as it moves radially: with hu_adams a gas box at rest with a
+    small perturbation went unstable near the axis (8 m/s at 26 us), with this form it did not
+    (docs/axisymmetric.md). The pair force m_a a_a is antisymmetric (planar momentum)."""
+    ka, kb = phase[a], phase[b]
+    vb = m[b] / rho[b]
+    psum = p[a] + p[b]
+    if kb != ka:
+        psum += 2.0 * p_int
+    udotr = dot_diff(u, a, b, rx, ry, rz, dim)
+    pi_ab = artificial_viscosity(udotr, 1.0 / (r * r + eta2), alpha, h, 0.5 * (c[ka] + c[kb]),
+                                 0.5 * (rho[a] + rho[b]))
+    mab = mu[ka] + mu[kb]
+    eta_ab = 2.0 * mu[ka] * mu[kb] / mab if mab > 0.0 else 0.0
+    fp = -(vb / rho[a] * psum + m[b] * pi_ab) * f
+    visc = 2.0 * vb / rho[a] * eta_ab * f
+    if fed[ka] != fed[kb]:  # no viscous coupling across an evaporating interface (see hu_adams)
+        visc = 0.0
+    return accelerations(fp, visc, a, b, rx, ry, rz, dim, u, u)
+
+
+@njit(inline="always")
+def colagrossi_wall(a, b, r, f, rx, ry, rz, dim, h, u, u_bc, m, rho, p, phase, mu, c, rho0, g,
+                    V_wall, rho_wall, alpha, eta2, wall_own):
+    """The wall term of the colagrossi form: volume rho_0,a V_w / rho_w,a, viscosity mu_a
+    against the mirrored velocity; pressure as in hu_adams_wall."""
+    ka = phase[a]
+    rho_w = rho_wall[b, ka]
+    m_w = rho0[ka] * V_wall[b]
+    vb = m_w / rho_w
+    if wall_own:
+        psum = 2.0 * max(p[a] - 0.5 * rho[a] * dot_r(g, rx, ry, rz, dim), 0.0)
+    else:
+        psum = p[a] + p[b]
+    udotr = dot_diff(u, a, b, rx, ry, rz, dim)
+    pi_ab = artificial_viscosity(udotr, 1.0 / (r * r + eta2), alpha, h, c[ka], 0.5 * (rho[a] + rho_w))
+    fp = -(vb / rho[a] * psum + m_w * pi_ab) * f
+    return accelerations(fp, 2.0 * vb / rho[a] * mu[ka] * f, a, b, rx, ry, rz, dim, u, u_bc)
+
+
+@njit(inline="always")
 def hu_adams_wall(a, b, r, f, rx, ry, rz, dim, h, u, u_bc, m, rho, p, phase, mu, c, rho0, g,
                   V_wall, rho_wall, alpha, eta2, wall_own):
     """A wall particle with the fluid's own coefficients: volume rho_0,a V_w / rho_w,a,
@@ -237,7 +284,8 @@ class Momentum(Physics):
         self.mu = np.nan_to_num(sim.phases["mu"])
         self.nu_max = self._nu_max(sim.scene.phases)
         self.form = FORMS[self.resolved_form(sim.scene)]
-        self.p_interface = self.interface_pressure(sim.scene)[0] if self.form == FORMS["hu_adams"] else 0.0
+        self.p_interface = (self.interface_pressure(sim.scene)[0]
+                            if self.form in (FORMS["hu_adams"], FORMS["colagrossi"]) else 0.0)
 
     def interface_pressure(self, scene) -> tuple[float, str]:
         """(p_int, why): p_int = eps sigma / R_L, R_L half the smallest extent of a liquid with
@@ -277,29 +325,31 @@ class Momentum(Physics):
     def resolved_form(self, scene) -> str:
         form = self.config.pressure_form
         if form == "auto":
-            form = "hu_adams" if len(scene.fluid_phases) > 1 else "seed"
+            multi = "colagrossi" if scene.axisymmetric else "hu_adams"
+            form = multi if len(scene.fluid_phases) > 1 else "seed"
         return form
 
     def plan_notes(self, scene):
         form = self.resolved_form(scene)
         note = f"pressure/viscous form: {form}"
-        if form == "hu_adams" and scene.n_wall:
+        if form in ("hu_adams", "colagrossi") and scene.n_wall:
             note += f"; wall pressure: {self.config.wall_pressure}"
         notes = [note]
-        if form == "hu_adams":
+        if form in ("hu_adams", "colagrossi"):
             p_int, why = self.interface_pressure(scene)
             notes.append(f"interface repulsion {p_int:.4g} Pa = {why}" if p_int > 0 else f"interface repulsion {why}")
         return notes
 
     def pair_terms(self, scene):
-        multiphase = self.resolved_form(scene) == "hu_adams"
+        form = self.resolved_form(scene)
+        multiphase = form in ("hu_adams", "colagrossi")
+        pair, wall = {"hu_adams": (hu_adams, hu_adams_wall),
+                      "colagrossi": (colagrossi, colagrossi_wall)}.get(form, (single_phase, single_phase_wall))
         common = ("alpha", "eta2", "mu")
-        terms = [PairTerm("pressure_viscosity", "fluid-fluid", into=("rate:u",),
-                          pair=hu_adams if multiphase else single_phase,
+        terms = [PairTerm("pressure_viscosity", "fluid-fluid", into=("rate:u",), pair=pair,
                           args=common + (("p_int",) if multiphase else ("form",)))]
         if scene.n_wall:
-            terms.append(PairTerm("wall", "fluid-wall", into=("rate:u",),
-                                  pair=hu_adams_wall if multiphase else single_phase_wall,
+            terms.append(PairTerm("wall", "fluid-wall", into=("rate:u",), pair=wall,
                                   args=common + (("g", "wall_own") if multiphase else ("form",))))
         terms.append(PairTerm("gravity", "fluid", finish=gravity, writes=("rate:u",), args=("g",)))
         if scene.axisymmetric and any((p.get("mu") or 0.0) > 0 for p in scene.phases.values()):
