@@ -33,6 +33,9 @@ class SurfaceTensionConfig(PluginConfig):
                                 description="|n| h above which a particle is on the interface")
     weighting: str = F("heavy", pattern="^(heavy|symmetric)$",
                        description="heavy: the force acts on the liquid side; symmetric: plain CSF")
+    axis_blend: float = F(2.0, ge=0.0, le=4.0,
+                          description="axisymmetric runs: -n_r/r is blended with -dn_r/dr nearer the axis than "
+                                      "axis_blend h (0: plain -n_r/r)")
     hoop_curvature: bool = F(True, description="axisymmetric runs: the azimuthal curvature -n_r/r (false only "
                                                "to verify that the tests detect its absence)")
 
@@ -177,13 +180,31 @@ def curvature_force(a, acc, dim, rho, st_valid, st_grad, st_kappa, rate_u, sigma
 
 
 @njit(inline="always")
-def hoop_curvature(a, x, rho, st_valid, st_unit, st_grad, st_kappa, rate_u, sigma):
+def radial_normal_gradient(a, b, f, rx, m, rho, st_unit, st_valid):
+    """(sum_b V_b (n_r,b - n_r,a) dW/dr_a, -sum_b V_b r_ab,r dW/dr_a) over interface pairs: their
+    ratio is dn_r/dr, normalised in r (exact for a field linear in r)."""
+    if not (st_valid[a] and st_valid[b]):
+        return 0.0, 0.0
+    s = m[b] / rho[b] * f * rx
+    return s * (st_unit[b, 0] - st_unit[a, 0]), -s * rx
+
+
+@njit(inline="always")
+def hoop_curvature(a, acc, x, rho, st_valid, st_unit, st_grad, st_kappa, rate_u, sigma, r_axis):
     """Axisymmetric runs: the second principal curvature, from the azimuthal direction,
-    kappa += -n_r / r (n the unit normal into the liquid: a sphere has n_r / r = -1/R, so
-    kappa = 1/R + 1/R); adds its sigma kappa_2 grad_w / rho to the acceleration."""
+    kappa_2 = -n_r / r (n the unit normal into the liquid: a sphere has n_r / r = -1/R, so
+    kappa = 1/R + 1/R); adds sigma kappa_2 grad_w / rho to the acceleration. Nearer the axis
+    than r_axis it is blended, in proportion r / r_axis, with its limit on the axis,
+    -dn_r/dr (L'Hopital): on the first column of particles 1/r turns a few per cent of noise
+    in n_r into tens of per cent of kappa_2 (measured: liquid squeezed out along the axis at
+    the poles)."""
     if not st_valid[a]:
         return
-    k2 = -st_unit[a, 0] / x[a, 0]
+    r = x[a, 0]
+    k2 = -st_unit[a, 0] / r
+    if r < r_axis and acc[1] > 0.0:
+        s = r / r_axis
+        k2 = s * k2 - (1.0 - s) * acc[0] / acc[1]
     st_kappa[a] += k2
     rate_u[a, 0] += sigma * k2 * st_grad[a, 0] / rho[a]
     rate_u[a, 1] += sigma * k2 * st_grad[a, 1] / rho[a]
@@ -240,14 +261,16 @@ class SurfaceTension(Physics):
                              finish=curvature_force, writes=("st_kappa", "rate:u"), args=("sigma",))
         terms = [normals, curvature]
         if scene.axisymmetric and self.config.hoop_curvature:
-            terms.append(PairTerm("hoop_curvature", "fluid", finish=hoop_curvature,
-                                  writes=("st_kappa", "rate:u"), args=("sigma",)))
+            terms.append(PairTerm("hoop_curvature", "fluid-fluid", pair=radial_normal_gradient, sums=2,
+                                  finish=hoop_curvature, writes=("st_kappa", "rate:u"),
+                                  args=("sigma", "r_axis")))
         return terms
 
     def pair_args(self, sim):
         return {"colour": self.colour, "heavy": self.config.weighting == "heavy",
                 "thr": self.config.normal_threshold / sim.h, "cos_t": self.cos_t, "sin_t": self.sin_t,
-                "wetting": self.config.contact_angle is not None, "sigma": self.sigma}
+                "wetting": self.config.contact_angle is not None, "sigma": self.sigma,
+                "r_axis": self.config.axis_blend * sim.h}
 
     def dt_limit(self, sim):
         return self.dt

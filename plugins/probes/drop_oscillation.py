@@ -10,6 +10,7 @@ volume, sum m/rho):
 
     2D (a cylinder):   omega^2 = n (n^2 - 1) sigma / ((rho_l + rho_g) R^3)
     3D (Lamb 1932):    omega^2 = n (n-1)(n+1)(n+2) sigma / (((n+1) rho_l + n rho_g) R^3)
+                       (also in axisymmetric runs, a sphere; e from ring masses, <dx^2> = <r^2>/2)
 
 with n = 2. The viscous decay rate is reported against the liquid-only irrotational estimate
 gamma = 2 n (n-1) nu_l / R^2 (2D) or (n-1)(2n+1) nu_l / R^2 (3D, Lamb), for orientation:
@@ -39,6 +40,15 @@ def anisotropy(x: np.ndarray, m: np.ndarray) -> float:
     sx = float(np.average(d[:, 0] ** 2, weights=m))
     sy = float(np.average(d[:, 1] ** 2, weights=m))
     return (sx - sy) / (sx + sy)
+
+
+def anisotropy_axisymmetric(x: np.ndarray, m: np.ndarray) -> float:
+    """The same for ring particles (r, z) with ring masses m: <dx^2> = <r^2>/2 about the axis
+    and <dz^2> about the mass centre z_c, so a sphere reads 0 and an oblate drop > 0."""
+    zc = float(np.average(x[:, 1], weights=m))
+    sx = 0.5 * float(np.average(x[:, 0] ** 2, weights=m))
+    sz = float(np.average((x[:, 1] - zc) ** 2, weights=m))
+    return (sx - sz) / (sx + sz)
 
 
 def period_from_crossings(t: np.ndarray, e: np.ndarray) -> tuple[float, int]:
@@ -74,9 +84,11 @@ class DropOscillation(Physics):
     summary = "mode-2 drop oscillation: period and damping against linear theory"
     Config = DropOscillationConfig
     phase_config = ("phase",)
+    axisymmetric = True
 
     def setup(self, sim):
         self.k = self.phase_index(sim, self.config.phase)
+        self.axi = sim.scene.axisymmetric
         self.t: list[float] = []
         self.e: list[float] = []
         self.after_step(sim)
@@ -89,19 +101,21 @@ class DropOscillation(Physics):
         P = sim.particles
         sel = self._drop(sim)
         self.t.append(sim.t)
-        self.e.append(anisotropy(P["x"][sel], P["m"][sel]))
+        shape = anisotropy_axisymmetric if self.axi else anisotropy
+        self.e.append(shape(P["x"][sel], P["m"][sel]))
 
     def reference(self, sim) -> tuple[float, float, float]:
         """(R from the drop's own volume, omega, gamma) of the theory above."""
         P = sim.particles
         sel = self._drop(sim)
-        R = volume_radius(P["m"][sel] / P["rho"][sel], sim.dim)
+        dim = 3 if self.axi else sim.dim  # an axisymmetric drop is a sphere (ring volumes m/rho)
+        R = volume_radius(P["m"][sel] / P["rho"][sel], dim)
         liquid = sim.scene.phases[self.config.phase]
         gas_name = self.config.gas or next(p for p in sim.scene.fluid_phases if p != self.config.phase)
         rho_l, rho_g = liquid["rho0"], sim.scene.phases[gas_name]["rho0"]
         sigma, nu = liquid.get("sigma") or 0.0, (liquid.get("mu") or 0.0) / rho_l
         n = 2
-        if sim.dim == 2:
+        if dim == 2:
             omega2 = n * (n * n - 1) * sigma / ((rho_l + rho_g) * R ** 3)
             gamma = 2.0 * n * (n - 1) * nu / R ** 2
         else:

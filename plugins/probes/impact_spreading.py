@@ -10,6 +10,10 @@ liquid scattered through the gas) cannot decide a metric; those left out are cou
                                               centre line x_c (the apex height; a splashed
                                               droplet elsewhere does not count)
 
+In axisymmetric runs (r, z) the foot is a disc, beta = 2 (r_max + dx/2) / D, the apex is
+read on the axis, and beta_max is compared with Pasandideh-Fard et al. (1996) and Clanet et
+al. (2004), beta_max = 0.9 We^(1/4) (`beta_max_clanet`), goal 10 %.
+
 Metrics: beta_max and the time it is reached, in units of D/U (U the impact speed), and the
 final height. There is no pass/fail reference: the published correlations (Pasandideh-Fard et
 al. 1996; Clanet et al. 2004) are for axisymmetric drops, and this probe also runs in 2D
@@ -60,9 +64,11 @@ class ImpactSpreading(Physics):
     Config = ImpactSpreadingConfig
     phase_config = ("phase",)
     optional = ("contact_angle_deg",)
+    axisymmetric = True  # beta = 2 r_max / D; the apex on the axis
 
     def setup(self, sim):
         self.k = self.phase_index(sim, self.config.phase)
+        self.axi = sim.scene.axisymmetric
         self.D, self.U = self.drop_scale(sim.case)
         self.t, self.beta, self.height, self.detached = [], [], [], []
         self.calls = 0
@@ -97,10 +103,13 @@ class ImpactSpreading(Physics):
         m = P["m"][body]
         y = x[:, 1] - c.wall_y
         foot = x[y < 1.5 * sim.dx, 0]
-        beta = (float(np.ptp(foot)) + sim.dx) / self.D if foot.size else 0.0
+        if self.axi:  # the foot is a disc: its diameter is 2 (r_max + dx/2)
+            beta = 2.0 * (float(np.max(foot)) + 0.5 * sim.dx) / self.D if foot.size else 0.0
+        else:
+            beta = (float(np.ptp(foot)) + sim.dx) / self.D if foot.size else 0.0
         self.t.append(sim.t)
         self.beta.append(beta)
-        xc = float(np.average(x[:, 0], weights=m)) if len(m) else 0.0
+        xc = 0.0 if self.axi else (float(np.average(x[:, 0], weights=m)) if len(m) else 0.0)
         centre = np.abs(x[:, 0] - xc) < 2.0 * sim.dx
         apex = float(y[centre].max()) if centre.any() else -0.5 * sim.dx
         self.height.append((apex + 0.5 * sim.dx) / self.D)
@@ -121,7 +130,16 @@ class ImpactSpreading(Physics):
         pf = math.sqrt((we + 12.0) / (3.0 * (1.0 - math.cos(theta)) + 4.0 * we / math.sqrt(re)))
         i = int(np.argmax(self.beta))
         nan = float("nan")
-        return {"beta_max": {"value": self.beta[i], "reference": pf, "error": nan, "tolerance": nan},
+        out = {}
+        if self.axi:  # the correlations are for axisymmetric drops: errors against them
+            clanet = 0.9 * we ** 0.25  # Clanet et al. (2004), low-viscosity drops (We Re^-4/5 < 1)
+            out["beta_max_clanet"] = {"value": self.beta[i], "reference": clanet,
+                                      "error": abs(self.beta[i] - clanet) / clanet, "tolerance": 0.1}
+            out["impact_parameter_P"] = {"value": we * re ** -0.8, "reference": 1.0, "error": nan,
+                                         "tolerance": nan}
+        error_pf = abs(self.beta[i] - pf) / pf if self.axi else nan
+        return out | {"beta_max": {"value": self.beta[i], "reference": pf, "error": error_pf,
+                                   "tolerance": 0.1 if self.axi else nan},
                 "t_beta_max": {"value": self.t[i] * U / D, "reference": nan, "error": nan,
                                "tolerance": nan},
                 "final_height": {"value": self.height[-1], "reference": nan, "error": nan, "tolerance": nan},

@@ -1,0 +1,122 @@
+"""Axisymmetric runs (dimension: axisymmetric): schema, ring masses, mirror particles, the hoop
+terms, and the drop at rest against the Laplace jump 2 sigma / R (docs/axisymmetric.md)."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from conftest import case_from, run_case_file, run_raw
+from sphkit.axisymmetric import GHOST
+from sphkit.case import CaseError
+from sphkit.simulation import Simulation
+
+
+def axi_box(**over) -> dict:
+    """A single-phase liquid in r in [0, 5e-5], z periodic, a wall at r = 5e-5."""
+    raw = {
+        "name": "axi_box", "dimension": "axisymmetric",
+        "parameters": {"G": 100.0},
+        "domain": {"lo": [0.0, -5e-5], "hi": [5e-5, 5e-5], "periodic": [False, True]},
+        "resolution": {"nx": 20, "kernel": "cubic_spline"},
+        "phases": {"liquid": {"rho0": 700.0, "mu": 5e-4, "sound_speed": 10.0, "p_background": 1000.0}},
+        "bodies": [{"shape": "box", "lo": [0.0, -5e-5], "hi": [5e-5, 5e-5], "phase": "liquid"},
+                   {"shape": "box", "role": "wall", "lo": [5e-5, -5e-5], "hi": [6.5e-5, 5e-5]}],
+        "physics": {"continuity": {"delta": 0.0}},
+        "time": {"t_end": 1e-6},
+        "output": {"snapshots": 1, "pictures": 0},
+    }
+    raw.update(over)
+    return raw
+
+
+def started(raw: dict) -> Simulation:
+    sim = Simulation(case_from(raw))
+    sim.setup()
+    sim.reorder()
+    sim.evaluate()
+    return sim
+
+
+@pytest.mark.parametrize("change, field", [
+    ({"domain": {"lo": [1e-6, -5e-5], "hi": [5e-5, 5e-5]}}, "domain.lo.0"),
+    ({"domain": {"lo": [0.0, -5e-5], "hi": [5e-5, 5e-5], "periodic": [True, False]}}, "domain.periodic.0"),
+])
+def test_the_axis_is_the_domains_lower_r_bound(change, field):
+    with pytest.raises(CaseError, match=field):
+        case_from(axi_box(**change))
+
+
+def test_a_sphere_sits_on_the_axis_and_planar_only_physics_is_refused():
+    raw = axi_box()
+    raw["bodies"].append({"shape": "sphere", "center": [1e-5, 0.0], "radius": 1e-5, "phase": "liquid"})
+    with pytest.raises(CaseError, match="bodies.2.center"):
+        case_from(raw)
+    raw = axi_box()
+    raw["bodies"][0]["temperature"] = "300 + 100*(y > 0)"  # turns heat on: no hoop terms yet
+    with pytest.raises(ValueError, match="physics.heat has no axisymmetric form"):
+        case_from(raw)
+
+
+def test_ring_masses_planar_masses_and_mirror_particles():
+    sim = started(axi_box(bodies=[{"shape": "box", "lo": [0.0, -5e-5], "hi": [5e-5, 5e-5], "phase": "liquid",
+                                   "velocity": ["G*x", "-2*G*y"]},
+                                  axi_box()["bodies"][1]]))
+    P, dx = sim.particles, sim.dx
+    real = P["mobile"] == 1
+    r = P["x"][real, 0]
+    assert np.allclose(P["m"][real], 2 * math.pi * r * 700.0 * dx * dx, rtol=1e-12)
+    assert np.allclose(P["m_planar"][real], 700.0 * dx * dx, rtol=1e-12)
+    ghost = P["mobile"] == GHOST
+    assert ghost.sum() == np.sum(real & (P["x"][:, 0] < sim.axis.select))
+    orig = sim.axis.orig
+    assert np.array_equal(P["x"][ghost, 0], -P["x"][orig, 0])
+    assert np.array_equal(P["x"][ghost, 1], P["x"][orig, 1])
+    assert np.array_equal(P["u"][ghost, 0], -P["u"][orig, 0])      # u_r -> -u_r
+    assert np.array_equal(P["u"][ghost, 1], P["u"][orig, 1])
+    # every pass that reads m gets the planar masses
+    texts = [p.source_text for ps in sim.loops.passes.values() for p in ps]
+    assert any("F_m_planar" in t for t in texts) and not any("F_m," in t or "F_m)" in t for t in texts)
+
+
+def test_divergence_free_flow_keeps_its_density():
+    """u = (G r, -2 G z) is divergence-free in 3D only with the hoop term u_r / r: the planar
+    sums alone give drho/dt = -rho G (checked: without the hoop term this test reads 100 %)."""
+    sim = started(axi_box(bodies=[{"shape": "box", "lo": [0.0, -5e-5], "hi": [5e-5, 5e-5], "phase": "liquid",
+                                   "velocity": ["G*x", "-2*G*y"]},
+                                  axi_box()["bodies"][1]]))
+    P = sim.particles
+    x = P["x"]
+    inner = (P["mobile"] == 1) & (x[:, 0] < 3e-5) & (np.abs(x[:, 1]) < 2e-5)  # away from wall and wrap
+    rel = P.rate("rho")[inner] / (P["rho"][inner] * 100.0)
+    assert np.max(np.abs(rel)) < 0.02
+
+
+def test_uniform_liquid_stays_at_rest_and_no_particle_crosses_the_axis(tmp_path):
+    res = run_raw(axi_box(time={"t_end": 5e-6}), tmp_path / "rest")
+    P = res.sim.particles
+    real = P["mobile"] == 1
+    assert res.summary["status"] == "completed" and res.summary["axis_reflections"] == 0
+    assert np.max(np.abs(P["u"][real])) < 1e-10
+    assert np.min(P["x"][real, 0]) > 0
+
+
+def _rest(tmp_path, name, *sets):
+    return run_case_file("drop_at_rest_axisymmetric.yaml", tmp_path / name, "resolution.nx=10",
+                         "time.t_end=1.2e-4", "output.snapshots=1", *sets)
+
+
+def test_drop_at_rest_finds_the_laplace_jump_of_a_sphere(tmp_path):
+    """The coarse resolution (10 per D, 5 capillary times): the jump against 2 sigma / R within
+    the 25 % measured there (docs/axisymmetric.md: 20 % at 10 t_c, the planar cylinder's 6 %;
+    the 3 % goal is not met). Without the azimuthal curvature the same drop settles near
+    sigma / R and this tolerance fails (measured 57 % low; the second half of this test)."""
+    res = _rest(tmp_path, "hoop")
+    m, s = res.metrics, res.summary
+    assert s["status"] == "completed"
+    assert s["axis_reflections"] == 0 and m["escaped_particles"]["value"] == 0
+    assert m["pressure_jump"]["error"] < 0.25
+    assert m["spurious_speed_drop"]["value"] < 2e-3
+    off = _rest(tmp_path, "no_hoop", "physics.surface_tension.hoop_curvature=false").metrics
+    assert off["pressure_jump"]["error"] > 0.40
