@@ -1,0 +1,121 @@
+"""Axisymmetric benchmarks: the drop at rest (Laplace jump 2 sigma / R) at three resolutions and
+without the azimuthal curvature, the mode-2 oscillation at two, the drop impact at one or two.
+
+    python3 benchmarks/axisymmetric.py                  # about 25 minutes on one core
+    python3 benchmarks/axisymmetric.py --only rest osc  # some sections; the others from earlier runs
+    python3 benchmarks/axisymmetric.py --reuse          # rebuild the tables from finished runs
+
+Writes the generated part of docs/axisymmetric.md (below its hand-written part and a rule).
+Runs go one at a time, one thread (NUMBA_NUM_THREADS=1), so the wall times compare.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+DOCS = ROOT / "docs"
+WORK = ROOT / "benchmarks" / "work" / "axisymmetric"
+
+#: section -> [(label, case, per D, overrides)]
+RUNS = {
+    "rest": [(f"{n} per D", "drop_at_rest_axisymmetric.yaml", n, (f"resolution.nx={n}",)) for n in (10, 15, 20)]
+    + [("10 per D, no azimuthal curvature", "drop_at_rest_axisymmetric.yaml", 10,
+        ("resolution.nx=10", "physics.surface_tension.hoop_curvature=false"))],
+    "osc": [(f"{n} per D", "drop_oscillation_axisymmetric.yaml", n, (f"resolution.nx={n}",)) for n in (15, 20)],
+    "impact": [("16 per D", "drop_impact_axisymmetric.yaml", 16, ())],
+}
+
+
+def run(name: str, case: str, sets: tuple[str, ...], reuse: bool) -> dict:
+    """One run (or, with reuse, its earlier summary; a run never made reads as missing)."""
+    out = WORK / name
+    if not reuse:
+        cmd = [sys.executable, "-m", "sphkit.cli", "run", str(ROOT / "cases" / case), "--out", str(out),
+               "--overwrite", "--quiet"]
+        for s in sets:
+            cmd += ["--set", s]
+        env = dict(os.environ, NUMBA_NUM_THREADS="1")
+        subprocess.run(cmd, check=False, capture_output=True, text=True, env=env)
+    summary = out / "summary.json"
+    return json.loads(summary.read_text()) if summary.exists() else {"status": "missing", "metrics": {}}
+
+
+def _m(s: dict, key: str, part: str = "value") -> float:
+    return float(s["metrics"].get(key, {}).get(part, float("nan")))
+
+
+def rest_table(runs: list[tuple[str, dict]]) -> list[str]:
+    lines = ["### Drop at rest (`cases/drop_at_rest_axisymmetric.yaml`, iso-octane/air, 10 t_c)", "",
+             "| resolution | status | Laplace jump [Pa] | 2 sigma/R [Pa] | error | spurious speed in the drop "
+             "[sigma/mu] | largest anywhere | shape deviation | centroid drift [R] | escaped | axis "
+             "reflections | particles (+ mirrors) | wall [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for label, s in runs:
+        lines.append(
+            f"| {label} | {s['status']} | {_m(s, 'pressure_jump'):.0f} | {_m(s, 'pressure_jump', 'reference'):.0f} "
+            f"| {100 * _m(s, 'pressure_jump', 'error'):.1f} % | {_m(s, 'spurious_speed_drop'):.2e} "
+            f"| {_m(s, 'spurious_speed'):.2e} | {100 * _m(s, 'shape_deviation'):.1f} % "
+            f"| {_m(s, 'centroid_drift'):.3f} | {_m(s, 'escaped_particles'):.0f} | {s.get('axis_reflections', '-')} "
+            f"| {s.get('particles', '-')} (+{s.get('mirror_particles', '-')}) | {s.get('wall_s', float('nan')):.0f} |")
+    return lines
+
+
+def osc_table(runs: list[tuple[str, dict]]) -> list[str]:
+    lines = ["### Mode-2 oscillation (`cases/drop_oscillation_axisymmetric.yaml`, water/air, Oh = 0.005, 7 ms)", "",
+             "| resolution | status | period [ms] | Lamb [ms] | error | damping rate [1/s] | Lamb's "
+             "(n-1)(2n+1) nu/R^2 [1/s] | zero crossings | escaped | wall [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for label, s in runs:
+        lines.append(
+            f"| {label} | {s['status']} | {1e3 * _m(s, 'period'):.3f} | {1e3 * _m(s, 'period', 'reference'):.3f} "
+            f"| {100 * _m(s, 'period', 'error'):.1f} % | {_m(s, 'damping_rate'):.1f} "
+            f"| {_m(s, 'damping_rate', 'reference'):.1f} | {_m(s, 'zero_crossings'):.0f} "
+            f"| {_m(s, 'escaped_particles'):.0f} | {s.get('wall_s', float('nan')):.0f} |")
+    return lines
+
+
+def impact_table(runs: list[tuple[str, dict]]) -> list[str]:
+    lines = ["### Drop impact (`cases/drop_impact_axisymmetric.yaml`, iso-octane/air, D = 50 um, 2 m/s)", "",
+             "| resolution | status | beta_max = 2 r_max/D | Pasandideh-Fard | error | Clanet 0.9 We^1/4 | error "
+             "| t(beta_max) [D/U] | We | Re | detached (max) | particles | steps | wall [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for label, s in runs:
+        lines.append(
+            f"| {label} | {s['status']} | {_m(s, 'beta_max'):.3f} | {_m(s, 'beta_max', 'reference'):.3f} "
+            f"| {100 * _m(s, 'beta_max', 'error'):.1f} % | {_m(s, 'beta_max_clanet', 'reference'):.3f} "
+            f"| {100 * _m(s, 'beta_max_clanet', 'error'):.1f} % | {_m(s, 't_beta_max'):.2f} | {_m(s, 'weber'):.2f} "
+            f"| {_m(s, 'reynolds'):.0f} | {_m(s, 'detached_particles_max'):.0f} | {s.get('particles', '-')} "
+            f"| {s.get('steps', '-')} | {s.get('wall_s', float('nan')):.0f} |")
+    return lines
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--reuse", action="store_true", help="only rebuild from finished runs")
+    ap.add_argument("--only", nargs="*", choices=list(RUNS), help="run these sections; the rest from earlier runs")
+    args = ap.parse_args()
+    WORK.mkdir(parents=True, exist_ok=True)
+    tables = {"rest": rest_table, "osc": osc_table, "impact": impact_table}
+    text = ["<!-- written by benchmarks/axisymmetric.py: do not edit by hand -->", "",
+            "## Measured (benchmarks/axisymmetric.py; one thread, a machine shared with other runs)", ""]
+    for section, runs in RUNS.items():
+        reuse = args.reuse or (args.only is not None and section not in args.only)
+        done = []
+        for label, case, _, sets in runs:
+            name = f"{section}_" + "_".join(s.split("=")[-1] for s in sets) if sets else section
+            done.append((label, run(name, case, sets, reuse)))
+            print(f"{section} {label}: {done[-1][1]['status']}", flush=True)
+        text += tables[section](done) + [""]
+    page = DOCS / "axisymmetric.md"
+    hand = page.read_text().split("\n---\n")[0] if page.exists() else "# Axisymmetric runs\n"
+    page.write_text(hand.rstrip() + "\n\n---\n\n" + "\n".join(text[1:]) + "\n")
+    print("\n".join(text))
+
+
+if __name__ == "__main__":
+    main()
