@@ -42,18 +42,18 @@ from pydantic import Field as F
 from sphkit.api import Field, PairTerm, PhaseProperty, Physics, PluginConfig, hookimpl
 from sphkit.operators import component, dot_diff, dot_r
 
-FORMS = {"seed": 0, "monaghan": 1, "tic": 2, "hu_adams": 3, "colagrossi": 4}
+FORMS = {"seed": 0, "monaghan": 1, "tic": 2, "hu_adams": 3, "volume_product": 4}
 #: default interface repulsion eps in p_int = eps sigma / R_L (measured choice;
 #: docs/interface.md)
 AUTO_REPULSION = 0.05
 
 
 class MomentumConfig(PluginConfig):
-    pressure_form: Literal["auto", "seed", "monaghan", "tic", "hu_adams", "colagrossi"] = F(
+    pressure_form: Literal["auto", "seed", "monaghan", "tic", "hu_adams", "volume_product"] = F(
         "auto", description="pressure and viscous terms: seed (p_a+p_b)/(rho_a rho_b), monaghan, tic, "
-                            "hu_adams (multiphase volume form), or colagrossi (multiphase, weighted by the "
-                            "neighbour's volume: Colagrossi & Landrini 2003); auto: with two fluid phases "
-                            "hu_adams (planar, 3D) or colagrossi (axisymmetric), else seed")
+                            "hu_adams (multiphase volume form), or volume_product (hu_adams with 2 V_a V_b in "
+                            "place of V_a^2 + V_b^2); auto: with two fluid phases "
+                            "hu_adams (planar, 3D) or volume_product (axisymmetric), else seed")
     alpha: float = F(0.0, ge=0.0, le=2.0, description="Monaghan artificial viscosity alpha")
     eta: float = F(0.01, gt=0.0, le=0.1, description="regulariser eta / h^2")
     interface_repulsion: float | None = F(
@@ -154,48 +154,56 @@ def hu_adams(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, al
 
 
 @njit(inline="always")
-def colagrossi(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, alpha, eta2, p_int):
-    """Multiphase form weighted by the neighbour's volume (Colagrossi & Landrini 2003):
-    du_a/dt = -(1/rho_a) sum_b V_b [(p_a + p_b + 2 p_int) F r_ab - 2 eta~_ab F u_ab] + Pi term.
-    Equal to hu_adams where neighbouring volumes are equal; where they differ it weights by
-    V_b, not (V_a^2 + V_b^2)/m_a. That matters in axisymmetric runs, where a ring particle's
-    planar volume follows 1/r as it moves radially: with hu_adams a gas box at rest with a
-    small perturbation went unstable near the axis (8 m/s at 26 us), with this form it did not
-    (docs/axisymmetric.md). The pair force m_a a_a is antisymmetric (planar momentum)."""
+def volume_product(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, alpha, eta2, p_int):
+    """Hu & Adams' multiphase form with the product of the volumes, 2 V_a V_b, in place of
+    V_a^2 + V_b^2:
+
+        du_a/dt = -(1/m_a) sum_b 2 V_a V_b [(p~_ab + p_int) F r_ab - eta~_ab F u_ab] + Pi term
+
+    (p~, eta~ and p_int as in hu_adams). Equal to hu_adams where neighbouring volumes are
+    equal; where they differ a particle is pushed in proportion to its neighbour's volume, not
+    to V_b^2 / V_a. That matters in axisymmetric runs, where a ring particle's planar volume
+    follows 1/r as it moves radially: with hu_adams a gas box with a small perturbation went
+    unstable near the axis (8 m/s at 26 us, then a blow-up), with this form it did not
+    (docs/axisymmetric.md). m_a a_a is antisymmetric per pair (planar momentum). (Colagrossi &
+    Landrini's (p_a + p_b) in the same weights let the liquid's pressure shoot gas through the
+    floor in the planar impact: 2 particles at 2.7 us; p~ does not.)"""
     ka, kb = phase[a], phase[b]
     vb = m[b] / rho[b]
-    psum = p[a] + p[b]
+    pab = (rho[b] * p[a] + rho[a] * p[b]) / (rho[a] + rho[b])
     if kb != ka:
-        psum += 2.0 * p_int
+        pab += p_int
     udotr = dot_diff(u, a, b, rx, ry, rz, dim)
     pi_ab = artificial_viscosity(udotr, 1.0 / (r * r + eta2), alpha, h, 0.5 * (c[ka] + c[kb]),
                                  0.5 * (rho[a] + rho[b]))
     mab = mu[ka] + mu[kb]
     eta_ab = 2.0 * mu[ka] * mu[kb] / mab if mab > 0.0 else 0.0
-    fp = -(vb / rho[a] * psum + m[b] * pi_ab) * f
-    visc = 2.0 * vb / rho[a] * eta_ab * f
+    vv = 2.0 * vb / rho[a]  # 2 V_a V_b / m_a
+    fp = -(vv * pab + m[b] * pi_ab) * f
+    visc = vv * eta_ab * f
     if fed[ka] != fed[kb]:  # no viscous coupling across an evaporating interface (see hu_adams)
         visc = 0.0
     return accelerations(fp, visc, a, b, rx, ry, rz, dim, u, u)
 
 
 @njit(inline="always")
-def colagrossi_wall(a, b, r, f, rx, ry, rz, dim, h, u, u_bc, m, rho, p, phase, mu, c, rho0, g,
-                    V_wall, rho_wall, alpha, eta2, wall_own):
-    """The wall term of the colagrossi form: volume rho_0,a V_w / rho_w,a, viscosity mu_a
+def product_wall(a, b, r, f, rx, ry, rz, dim, h, u, u_bc, m, rho, p, phase, mu, c, rho0, g,
+                 V_wall, rho_wall, alpha, eta2, wall_own):
+    """The wall term of the volume_product form: volume rho_0,a V_w / rho_w,a, viscosity mu_a
     against the mirrored velocity; pressure as in hu_adams_wall."""
     ka = phase[a]
     rho_w = rho_wall[b, ka]
     m_w = rho0[ka] * V_wall[b]
     vb = m_w / rho_w
     if wall_own:
-        psum = 2.0 * max(p[a] - 0.5 * rho[a] * dot_r(g, rx, ry, rz, dim), 0.0)
+        pab = max(p[a] - 0.5 * rho[a] * dot_r(g, rx, ry, rz, dim), 0.0)
     else:
-        psum = p[a] + p[b]
+        pab = 0.5 * (p[a] + p[b])
     udotr = dot_diff(u, a, b, rx, ry, rz, dim)
     pi_ab = artificial_viscosity(udotr, 1.0 / (r * r + eta2), alpha, h, c[ka], 0.5 * (rho[a] + rho_w))
-    fp = -(vb / rho[a] * psum + m_w * pi_ab) * f
-    return accelerations(fp, 2.0 * vb / rho[a] * mu[ka] * f, a, b, rx, ry, rz, dim, u, u_bc)
+    vv = 2.0 * vb / rho[a]
+    fp = -(vv * pab + m_w * pi_ab) * f
+    return accelerations(fp, vv * mu[ka] * f, a, b, rx, ry, rz, dim, u, u_bc)
 
 
 @njit(inline="always")
@@ -285,7 +293,7 @@ class Momentum(Physics):
         self.nu_max = self._nu_max(sim.scene.phases)
         self.form = FORMS[self.resolved_form(sim.scene)]
         self.p_interface = (self.interface_pressure(sim.scene)[0]
-                            if self.form in (FORMS["hu_adams"], FORMS["colagrossi"]) else 0.0)
+                            if self.form in (FORMS["hu_adams"], FORMS["volume_product"]) else 0.0)
 
     def interface_pressure(self, scene) -> tuple[float, str]:
         """(p_int, why): p_int = eps sigma / R_L, R_L half the smallest extent of a liquid with
@@ -325,26 +333,26 @@ class Momentum(Physics):
     def resolved_form(self, scene) -> str:
         form = self.config.pressure_form
         if form == "auto":
-            multi = "colagrossi" if scene.axisymmetric else "hu_adams"
+            multi = "volume_product" if scene.axisymmetric else "hu_adams"
             form = multi if len(scene.fluid_phases) > 1 else "seed"
         return form
 
     def plan_notes(self, scene):
         form = self.resolved_form(scene)
         note = f"pressure/viscous form: {form}"
-        if form in ("hu_adams", "colagrossi") and scene.n_wall:
+        if form in ("hu_adams", "volume_product") and scene.n_wall:
             note += f"; wall pressure: {self.config.wall_pressure}"
         notes = [note]
-        if form in ("hu_adams", "colagrossi"):
+        if form in ("hu_adams", "volume_product"):
             p_int, why = self.interface_pressure(scene)
             notes.append(f"interface repulsion {p_int:.4g} Pa = {why}" if p_int > 0 else f"interface repulsion {why}")
         return notes
 
     def pair_terms(self, scene):
         form = self.resolved_form(scene)
-        multiphase = form in ("hu_adams", "colagrossi")
+        multiphase = form in ("hu_adams", "volume_product")
         pair, wall = {"hu_adams": (hu_adams, hu_adams_wall),
-                      "colagrossi": (colagrossi, colagrossi_wall)}.get(form, (single_phase, single_phase_wall))
+                      "volume_product": (volume_product, product_wall)}.get(form, (single_phase, single_phase_wall))
         common = ("alpha", "eta2", "mu")
         terms = [PairTerm("pressure_viscosity", "fluid-fluid", into=("rate:u",), pair=pair,
                           args=common + (("p_int",) if multiphase else ("form",)))]
