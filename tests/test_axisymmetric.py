@@ -81,8 +81,9 @@ def test_ring_masses_planar_masses_and_mirror_particles():
 
 
 def test_divergence_free_flow_keeps_its_density():
-    """u = (G r, -2 G z) is divergence-free in 3D only with the hoop term u_r / r: the planar
-    sums alone give drho/dt = -rho G (checked: without the hoop term this test reads 100 %)."""
+    """u = (G r, -2 G z) is divergence-free in 3D only with the hoop term u_r / r: its planar
+    divergence is -G, so without the hoop term the rate reads rho G (rel = 1, 50 x the
+    tolerance)."""
     sim = started(axi_box(bodies=[{"shape": "box", "lo": [0.0, -5e-5], "hi": [5e-5, 5e-5], "phase": "liquid",
                                    "velocity": ["G*x", "-2*G*y"]},
                                   axi_box()["bodies"][1]]))
@@ -91,6 +92,18 @@ def test_divergence_free_flow_keeps_its_density():
     inner = (P["mobile"] == 1) & (x[:, 0] < 3e-5) & (np.abs(x[:, 1]) < 2e-5)  # away from wall and wrap
     rel = P.rate("rho")[inner] / (P["rho"][inner] * 100.0)
     assert np.max(np.abs(rel)) < 0.02
+
+
+def test_pictures_are_mirrored_about_the_axis(tmp_path):
+    from sphkit.output.pictures import _Mirrored, snapshot
+    sim = started(axi_box())
+    P = sim.particles
+    view = _Mirrored(P)
+    real = P["mobile"] != GHOST
+    assert view["x"].shape[0] == 2 * real.sum()                  # each particle once per side
+    assert np.array_equal(np.sort(view["x"][:, 0]), np.sort(np.concatenate([P["x"][real, 0], -P["x"][real, 0]])))
+    snapshot(tmp_path / "p.png", P, ["liquid"], 0.0, "speed", sim.dx, axisymmetric=True)
+    assert (tmp_path / "p.png").stat().st_size > 1000
 
 
 def test_uniform_liquid_stays_at_rest_and_no_particle_crosses_the_axis(tmp_path):

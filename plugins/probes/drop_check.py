@@ -79,7 +79,7 @@ class DropCheck(Physics):
     axisymmetric = True  # ring volumes m/rho, the sphere's radius and jump 2 sigma / R
 
     def setup(self, sim):
-        self.axi = sim.scene.axisymmetric
+        self.axi = bool(getattr(getattr(sim, "scene", None), "axisymmetric", False))
         self.dim3 = 3 if self.axi else sim.dim  # the dimension of the drop's geometry
         self.k = self.phase_index(sim, self.config.phase)
         self.x0 = self._centroid(sim)

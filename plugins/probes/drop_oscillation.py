@@ -88,7 +88,7 @@ class DropOscillation(Physics):
 
     def setup(self, sim):
         self.k = self.phase_index(sim, self.config.phase)
-        self.axi = sim.scene.axisymmetric
+        self.axi = bool(getattr(getattr(sim, "scene", None), "axisymmetric", False))
         self.t: list[float] = []
         self.e: list[float] = []
         self.after_step(sim)

@@ -68,7 +68,7 @@ class ImpactSpreading(Physics):
 
     def setup(self, sim):
         self.k = self.phase_index(sim, self.config.phase)
-        self.axi = sim.scene.axisymmetric
+        self.axi = bool(getattr(getattr(sim, "scene", None), "axisymmetric", False))
         self.D, self.U = self.drop_scale(sim.case)
         self.t, self.beta, self.height, self.detached = [], [], [], []
         self.calls = 0
