@@ -1,7 +1,7 @@
 """Axisymmetric benchmarks: the drop at rest (Laplace jump 2 sigma / R) at three resolutions and
-without the azimuthal curvature, the mode-2 oscillation at two, the drop impact at one or two.
+without the azimuthal curvature, the mode-2 oscillation at one (15 per D), the drop impact at one (16 per D).
 
-    python3 benchmarks/axisymmetric.py                  # about 25 minutes on one core
+    python3 benchmarks/axisymmetric.py                  # about 30 minutes on one (shared) core
     python3 benchmarks/axisymmetric.py --only rest osc  # some sections; the others from earlier runs
     python3 benchmarks/axisymmetric.py --reuse          # rebuild the tables from finished runs
 
@@ -26,7 +26,8 @@ RUNS = {
     "rest": [(f"{n} per D", "drop_at_rest_axisymmetric.yaml", n, (f"resolution.nx={n}",)) for n in (10, 15, 20)]
     + [("10 per D, no azimuthal curvature", "drop_at_rest_axisymmetric.yaml", 10,
         ("resolution.nx=10", "physics.surface_tension.hoop_curvature=false"))],
-    "osc": [(f"{n} per D", "drop_oscillation_axisymmetric.yaml", n, (f"resolution.nx={n}",)) for n in (15, 20)],
+    # 20 per D is not run: about 50 CPU minutes for 7 ms on this machine (stopped at 0.7 ms)
+    "osc": [(f"{n} per D", "drop_oscillation_axisymmetric.yaml", n, (f"resolution.nx={n}",)) for n in (15,)],
     "impact": [("16 per D", "drop_impact_axisymmetric.yaml", 16, ())],
 }
 
