@@ -53,10 +53,24 @@ def test_a_sphere_sits_on_the_axis_and_planar_only_physics_is_refused():
     raw["bodies"].append({"shape": "sphere", "center": [1e-5, 0.0], "radius": 1e-5, "phase": "liquid"})
     with pytest.raises(CaseError, match="bodies.2.center"):
         case_from(raw)
-    raw = axi_box()
-    raw["bodies"][0]["temperature"] = "300 + 100*(y > 0)"  # turns heat on: no hoop terms yet
-    with pytest.raises(ValueError, match="physics.heat has no axisymmetric form"):
+    raw = axi_box(physics={"shifting": {}})  # no axisymmetric form yet
+    with pytest.raises(ValueError, match="physics.shifting has no axisymmetric form"):
         case_from(raw)
+
+
+def test_conduction_has_the_cylindrical_laplacian():
+    """T = T0 + A r^2: the cylindrical Laplacian is 4 A, the planar sums alone give 2 A (so
+    without the hoop term this test reads 50 % low)."""
+    raw = axi_box()
+    raw["phases"]["liquid"].update(kappa=0.6, cp=4000.0)
+    raw["bodies"][0]["temperature"] = "300 + 1e10*x*x"
+    sim = started(raw)
+    P = sim.particles
+    x = P["x"]
+    inner = (P["mobile"] == 1) & (x[:, 0] < 3e-5) & (np.abs(x[:, 1]) < 4e-5)
+    alpha = 0.6 / (P["rho"][inner] * 4000.0)
+    rel = P.rate("T")[inner] / (4 * 1e10 * alpha)
+    assert np.max(np.abs(rel - 1.0)) < 0.03
 
 
 def test_ring_masses_planar_masses_and_mirror_particles():

@@ -11,6 +11,7 @@ which measured puts the surface at the first wall layer, dx/2 too deep. A wall b
 temperature is adiabatic (it takes no part in the sums). Walls are not a phase: a fluid
 particle a meets a wall with its own conductivity (2 kappa_a) and the volume the wall presents
 to a's phase (see the walls plugin). dt limit 0.1 h^2 / alpha_max.
+Axisymmetric runs add the hoop term (kappa/(rho C_p)) (1/r) dT/dr (hoop_conduction).
 """
 from __future__ import annotations
 
@@ -76,9 +77,27 @@ def wall_conduction(a, b, r, f, rho, phase, T, T_couples, rho0, V_wall, rho_wall
     return diffusion_flux(vb, rho[a], 2.0 * ka, f, r, eta2, T[a] - T[b]) / cp[phase[a]]
 
 
+@njit(inline="always")
+def radial_temperature_gradient(a, b, f, rx, m, rho, T):
+    """dT/dr at a: sum_b V_b (T_b - T_a) dW_ab/dr_a (fluid neighbours, mirror particles included)."""
+    return m[b] / rho[b] * f * rx * (T[b] - T[a])
+
+
+@njit(inline="always")
+def hoop_conduction(a, acc, x, rho, phase, kappa, cp, rate_T):
+    """Axisymmetric runs: the hoop part of the Laplacian that the planar sums miss,
+    (kappa_a / (rho_a C_p,a)) (1/r) dT/dr. On the first column of particles the mirrored
+    temperature makes dT/dr ~ r d2T/dr2, so the quotient tends to its limit on the axis."""
+    k = phase[a]
+    if kappa[k] == 0.0:
+        return
+    rate_T[a] += kappa[k] / (rho[a] * cp[k]) * acc[0] / x[a, 0]
+
+
 class Heat(Physics):
     name = "heat"
     stage = "heat"
+    axisymmetric = True
     summary = "heat conduction; isothermal (given T) and adiabatic walls"
     Config = HeatConfig
     phase_properties = {
@@ -137,6 +156,9 @@ class Heat(Physics):
                 terms.append(PairTerm("mirror_wall_temperature", "wall-fluid", hook="prepare",
                                       pair=wall_fluid_temperature, sums=2, finish=mirror_temperature,
                                       writes=("T",)))
+        if scene.axisymmetric:
+            terms.append(PairTerm("hoop_conduction", "fluid-fluid", pair=radial_temperature_gradient, sums=1,
+                                  finish=hoop_conduction, writes=("rate:T",), args=("kappa", "cp")))
         return terms
 
     def pair_args(self, sim):
