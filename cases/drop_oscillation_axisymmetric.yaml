@@ -19,6 +19,9 @@ bodies:
   - {name: outer_wall, shape: box, role: wall, lo: [1.0e-3, -1.0e-3], hi: [1.3e-3, 1.0e-3]}
 physics:
   momentum: {wall_pressure: extrapolated}  # as in drop_at_rest_axisymmetric.yaml
+  # the surface force on the liquid only: with the default (heavy) weighting the gas on the
+  # axis next to a pole was drawn into the drop and the run failed at 1.5 ms (15 per D)
+  surface_tension: {weighting: liquid}
 analysis:
   drop_oscillation: {phase: liquid}
   drop_check: {phase: liquid}

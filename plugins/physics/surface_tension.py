@@ -31,8 +31,9 @@ class SurfaceTensionConfig(PluginConfig):
                                     description="static contact angle at walls [deg], inside the liquid; none: no wetting model")
     normal_threshold: float = F(0.2, gt=0.0, le=1.0,
                                 description="|n| h above which a particle is on the interface")
-    weighting: str = F("heavy", pattern="^(heavy|symmetric)$",
-                       description="heavy: the force acts on the liquid side; symmetric: plain CSF")
+    weighting: str = F("heavy", pattern="^(heavy|symmetric|liquid)$",
+                       description="heavy: the force acts on the liquid side; symmetric: plain CSF; liquid: "
+                                   "heavy, and none on the particles of the phase without sigma (the gas)")
     axis_blend: float = F(2.0, ge=0.0, le=4.0,
                           description="axisymmetric runs: -n_r/r is blended with -dn_r/dr nearer the axis than "
                                       "axis_blend h (0: plain -n_r/r)")
@@ -132,7 +133,7 @@ def divergence_sums(a, b, f, rx, ry, rz, dim, m, rho, st_unit, st_valid):
 
 
 @njit(inline="always")
-def curvature_force(a, acc, dim, rho, st_valid, st_grad, st_kappa, rate_u, sigma):
+def curvature_force(a, acc, dim, rho, phase, st_valid, st_grad, st_kappa, rate_u, sigma, colour, liquid_only):
     """kappa = -div(n^) = -trace(G M^-1), the first-order-corrected divergence: exact for a
     linear field whatever the neighbourhood, which matters in the thin band of interface
     particles where the plain or scalar-normalised divergence overestimates the curvature
@@ -175,6 +176,8 @@ def curvature_force(a, acc, dim, rho, st_valid, st_grad, st_kappa, rate_u, sigma
                + acc[6] * v02 + acc[7] * v12 + acc[8] * v22)
     kap = -div
     st_kappa[a] = kap
+    if liquid_only and colour[phase[a]] == 0.0:
+        return
     for d in range(dim):
         rate_u[a, d] += sigma * kap * st_grad[a, d] / rho[a]
 
@@ -190,7 +193,8 @@ def radial_normal_gradient(a, b, f, rx, m, rho, st_unit, st_valid):
 
 
 @njit(inline="always")
-def hoop_curvature(a, acc, x, rho, st_valid, st_unit, st_grad, st_kappa, rate_u, sigma, r_axis):
+def hoop_curvature(a, acc, x, rho, phase, st_valid, st_unit, st_grad, st_kappa, rate_u, sigma, r_axis,
+                   colour, liquid_only):
     """Axisymmetric runs: the second principal curvature, from the azimuthal direction,
     kappa_2 = -n_r / r (n the unit normal into the liquid: a sphere has n_r / r = -1/R, so
     kappa = 1/R + 1/R); adds sigma kappa_2 grad_w / rho to the acceleration. Nearer the axis
@@ -206,6 +210,8 @@ def hoop_curvature(a, acc, x, rho, st_valid, st_unit, st_grad, st_kappa, rate_u,
         s = r / r_axis
         k2 = s * k2 - (1.0 - s) * acc[0] / acc[1]
     st_kappa[a] += k2
+    if liquid_only and colour[phase[a]] == 0.0:
+        return
     rate_u[a, 0] += sigma * k2 * st_grad[a, 0] / rho[a]
     rate_u[a, 1] += sigma * k2 * st_grad[a, 1] / rho[a]
 
@@ -258,16 +264,18 @@ class SurfaceTension(Physics):
                            finish=interface_normal, writes=("st_unit", "st_grad", "st_valid"),
                            args=("colour", "heavy", "thr", "cos_t", "sin_t", "wetting"))
         curvature = PairTerm("curvature", "fluid-fluid", pair=divergence_sums, sums=18,
-                             finish=curvature_force, writes=("st_kappa", "rate:u"), args=("sigma",))
+                             finish=curvature_force, writes=("st_kappa", "rate:u"),
+                             args=("sigma", "colour", "liquid_only"))
         terms = [normals, curvature]
         if scene.axisymmetric and self.config.hoop_curvature:
             terms.append(PairTerm("hoop_curvature", "fluid-fluid", pair=radial_normal_gradient, sums=2,
                                   finish=hoop_curvature, writes=("st_kappa", "rate:u"),
-                                  args=("sigma", "r_axis")))
+                                  args=("sigma", "r_axis", "colour", "liquid_only")))
         return terms
 
     def pair_args(self, sim):
-        return {"colour": self.colour, "heavy": self.config.weighting == "heavy",
+        return {"colour": self.colour, "heavy": self.config.weighting in ("heavy", "liquid"),
+                "liquid_only": self.config.weighting == "liquid",
                 "thr": self.config.normal_threshold / sim.h, "cos_t": self.cos_t, "sin_t": self.sin_t,
                 "wetting": self.config.contact_angle is not None, "sigma": self.sigma,
                 "r_axis": self.config.axis_blend * sim.h}
