@@ -42,16 +42,18 @@ from pydantic import Field as F
 from sphkit.api import Field, PairTerm, PhaseProperty, Physics, PluginConfig, hookimpl
 from sphkit.operators import component, dot_diff, dot_r
 
-FORMS = {"seed": 0, "monaghan": 1, "tic": 2, "hu_adams": 3}
+FORMS = {"seed": 0, "monaghan": 1, "tic": 2, "hu_adams": 3, "volume_product": 4}
 #: default interface repulsion eps in p_int = eps sigma / R_L (measured choice;
 #: docs/interface.md)
 AUTO_REPULSION = 0.05
 
 
 class MomentumConfig(PluginConfig):
-    pressure_form: Literal["auto", "seed", "monaghan", "tic", "hu_adams"] = F(
+    pressure_form: Literal["auto", "seed", "monaghan", "tic", "hu_adams", "volume_product"] = F(
         "auto", description="pressure and viscous terms: seed (p_a+p_b)/(rho_a rho_b), monaghan, tic, "
-                            "or hu_adams (multiphase volume form); auto: hu_adams with two fluid phases, else seed")
+                            "hu_adams (multiphase volume form), or volume_product (hu_adams with 2 V_a V_b in "
+                            "place of V_a^2 + V_b^2); auto: with two fluid phases "
+                            "hu_adams (planar, 3D) or volume_product (axisymmetric), else seed")
     alpha: float = F(0.0, ge=0.0, le=2.0, description="Monaghan artificial viscosity alpha")
     eta: float = F(0.01, gt=0.0, le=0.1, description="regulariser eta / h^2")
     interface_repulsion: float | None = F(
@@ -152,6 +154,59 @@ def hu_adams(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, al
 
 
 @njit(inline="always")
+def volume_product(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, alpha, eta2, p_int):
+    """Hu & Adams' multiphase form with the product of the volumes, 2 V_a V_b, in place of
+    V_a^2 + V_b^2:
+
+        du_a/dt = -(1/m_a) sum_b 2 V_a V_b [(p~_ab + p_int) F r_ab - eta~_ab F u_ab] + Pi term
+
+    (p~, eta~ and p_int as in hu_adams). Equal to hu_adams where neighbouring volumes are
+    equal; where they differ a particle is pushed in proportion to its neighbour's volume, not
+    to V_b^2 / V_a. That matters in axisymmetric runs, where a ring particle's planar volume
+    follows 1/r as it moves radially: with hu_adams a gas box with a small perturbation went
+    unstable near the axis (8 m/s at 26 us, then a blow-up), with this form it did not
+    (docs/axisymmetric.md). m_a a_a is antisymmetric per pair (planar momentum). (Colagrossi &
+    Landrini's (p_a + p_b) in the same weights let the liquid's pressure shoot gas through the
+    floor in the planar impact: 2 particles at 2.7 us; p~ does not.)"""
+    ka, kb = phase[a], phase[b]
+    vb = m[b] / rho[b]
+    pab = (rho[b] * p[a] + rho[a] * p[b]) / (rho[a] + rho[b])
+    if kb != ka:
+        pab += p_int
+    udotr = dot_diff(u, a, b, rx, ry, rz, dim)
+    pi_ab = artificial_viscosity(udotr, 1.0 / (r * r + eta2), alpha, h, 0.5 * (c[ka] + c[kb]),
+                                 0.5 * (rho[a] + rho[b]))
+    mab = mu[ka] + mu[kb]
+    eta_ab = 2.0 * mu[ka] * mu[kb] / mab if mab > 0.0 else 0.0
+    vv = 2.0 * vb / rho[a]  # 2 V_a V_b / m_a
+    fp = -(vv * pab + m[b] * pi_ab) * f
+    visc = vv * eta_ab * f
+    if fed[ka] != fed[kb]:  # no viscous coupling across an evaporating interface (see hu_adams)
+        visc = 0.0
+    return accelerations(fp, visc, a, b, rx, ry, rz, dim, u, u)
+
+
+@njit(inline="always")
+def product_wall(a, b, r, f, rx, ry, rz, dim, h, u, u_bc, m, rho, p, phase, mu, c, rho0, g,
+                 V_wall, rho_wall, alpha, eta2, wall_own):
+    """The wall term of the volume_product form: volume rho_0,a V_w / rho_w,a, viscosity mu_a
+    against the mirrored velocity; pressure as in hu_adams_wall."""
+    ka = phase[a]
+    rho_w = rho_wall[b, ka]
+    m_w = rho0[ka] * V_wall[b]
+    vb = m_w / rho_w
+    if wall_own:
+        pab = max(p[a] - 0.5 * rho[a] * dot_r(g, rx, ry, rz, dim), 0.0)
+    else:
+        pab = 0.5 * (p[a] + p[b])
+    udotr = dot_diff(u, a, b, rx, ry, rz, dim)
+    pi_ab = artificial_viscosity(udotr, 1.0 / (r * r + eta2), alpha, h, c[ka], 0.5 * (rho[a] + rho_w))
+    vv = 2.0 * vb / rho[a]
+    fp = -(vv * pab + m_w * pi_ab) * f
+    return accelerations(fp, vv * mu[ka] * f, a, b, rx, ry, rz, dim, u, u_bc)
+
+
+@njit(inline="always")
 def hu_adams_wall(a, b, r, f, rx, ry, rz, dim, h, u, u_bc, m, rho, p, phase, mu, c, rho0, g,
                   V_wall, rho_wall, alpha, eta2, wall_own):
     """A wall particle with the fluid's own coefficients: volume rho_0,a V_w / rho_w,a,
@@ -178,6 +233,23 @@ def gravity(a, dim, g, rate_u):
         rate_u[a, d] += g[d]
 
 
+@njit(inline="always")
+def radial_velocity_gradient(a, b, f, rx, m, rho, u):
+    """(du_r/dr, du_z/dr) at a: sum_b V_b (u_b - u_a) dW_ab/dr_a (planar areas V = m/rho)."""
+    s = m[b] / rho[b] * f * rx
+    return s * (u[b, 0] - u[a, 0]), s * (u[b, 1] - u[a, 1])
+
+
+@njit(inline="always")
+def hoop_viscosity(a, acc, x, u, rho, phase, mu, rate_u):
+    """Axisymmetric runs: the hoop parts of the vector Laplacian that the planar term misses,
+    (mu_a / rho_a) ((1/r) du_r/dr - u_r / r^2, (1/r) du_z/dr)."""
+    r = x[a, 0]
+    nu = mu[phase[a]] / rho[a]
+    rate_u[a, 0] += nu * (acc[0] - u[a, 0] / r) / r
+    rate_u[a, 1] += nu * acc[1] / r
+
+
 @njit(cache=True)
 def max_norm(v, mobile):
     n, dim = v.shape
@@ -186,13 +258,14 @@ def max_norm(v, mobile):
         s = 0.0
         for d in range(dim):
             s += v[i, d] * v[i, d]
-        m2 = max(m2, s if mobile[i] else 0.0)
+        m2 = max(m2, s if mobile[i] == 1 else 0.0)  # fluid; not walls, not mirror particles
     return np.sqrt(m2)
 
 
 class Momentum(Physics):
     name = "momentum"
     stage = "forces"
+    axisymmetric = True
     summary = "pressure gradient, artificial and laminar viscosity, gravity"
     Config = MomentumConfig
     requires = ("p_r",)
@@ -219,7 +292,8 @@ class Momentum(Physics):
         self.mu = np.nan_to_num(sim.phases["mu"])
         self.nu_max = self._nu_max(sim.scene.phases)
         self.form = FORMS[self.resolved_form(sim.scene)]
-        self.p_interface = self.interface_pressure(sim.scene)[0] if self.form == FORMS["hu_adams"] else 0.0
+        self.p_interface = (self.interface_pressure(sim.scene)[0]
+                            if self.form in (FORMS["hu_adams"], FORMS["volume_product"]) else 0.0)
 
     def interface_pressure(self, scene) -> tuple[float, str]:
         """(p_int, why): p_int = eps sigma / R_L, R_L half the smallest extent of a liquid with
@@ -259,31 +333,36 @@ class Momentum(Physics):
     def resolved_form(self, scene) -> str:
         form = self.config.pressure_form
         if form == "auto":
-            form = "hu_adams" if len(scene.fluid_phases) > 1 else "seed"
+            multi = "volume_product" if scene.axisymmetric else "hu_adams"
+            form = multi if len(scene.fluid_phases) > 1 else "seed"
         return form
 
     def plan_notes(self, scene):
         form = self.resolved_form(scene)
         note = f"pressure/viscous form: {form}"
-        if form == "hu_adams" and scene.n_wall:
+        if form in ("hu_adams", "volume_product") and scene.n_wall:
             note += f"; wall pressure: {self.config.wall_pressure}"
         notes = [note]
-        if form == "hu_adams":
+        if form in ("hu_adams", "volume_product"):
             p_int, why = self.interface_pressure(scene)
             notes.append(f"interface repulsion {p_int:.4g} Pa = {why}" if p_int > 0 else f"interface repulsion {why}")
         return notes
 
     def pair_terms(self, scene):
-        multiphase = self.resolved_form(scene) == "hu_adams"
+        form = self.resolved_form(scene)
+        multiphase = form in ("hu_adams", "volume_product")
+        pair, wall = {"hu_adams": (hu_adams, hu_adams_wall),
+                      "volume_product": (volume_product, product_wall)}.get(form, (single_phase, single_phase_wall))
         common = ("alpha", "eta2", "mu")
-        terms = [PairTerm("pressure_viscosity", "fluid-fluid", into=("rate:u",),
-                          pair=hu_adams if multiphase else single_phase,
+        terms = [PairTerm("pressure_viscosity", "fluid-fluid", into=("rate:u",), pair=pair,
                           args=common + (("p_int",) if multiphase else ("form",)))]
         if scene.n_wall:
-            terms.append(PairTerm("wall", "fluid-wall", into=("rate:u",),
-                                  pair=hu_adams_wall if multiphase else single_phase_wall,
+            terms.append(PairTerm("wall", "fluid-wall", into=("rate:u",), pair=wall,
                                   args=common + (("g", "wall_own") if multiphase else ("form",))))
         terms.append(PairTerm("gravity", "fluid", finish=gravity, writes=("rate:u",), args=("g",)))
+        if scene.axisymmetric and any((p.get("mu") or 0.0) > 0 for p in scene.phases.values()):
+            terms.append(PairTerm("hoop_viscosity", "fluid-fluid", pair=radial_velocity_gradient, sums=2,
+                                  finish=hoop_viscosity, writes=("rate:u",), args=("mu",)))
         return terms
 
     def pair_args(self, sim):
