@@ -58,10 +58,10 @@ def main() -> None:
         ax.scatter([U], [T], marker=marker, color=colour, s=90, label=None if outcome in seen else outcome)
         seen.add(outcome)
     for (U, T), label in SEED.items():
-        ax.annotate(f"seed: {label}", (U, T), textcoords="offset points", xytext=(6, 8), fontsize=7, color="0.25")
+        ax.annotate(f"seed: {label}", (U, T), textcoords="offset points", xytext=(-20, 9), fontsize=7, color="0.25")
     u_m = mundo_speed()
     ax.axvline(u_m, color="tab:red", ls="--", lw=1)
-    ax.text(u_m * 1.05, 60, f"Mundo K = 57.7\n(U = {u_m:.1f} m/s)", fontsize=7, color="tab:red")
+    ax.text(u_m * 1.05, 105, f"Mundo K = 57.7\n(U = {u_m:.1f} m/s)", fontsize=7, color="tab:red")
     ax.axhline(T_LEIDENFROST_C, color="tab:green", ls=":", lw=1)
     ax.text(1.02, T_LEIDENFROST_C + 4, "stated Leidenfrost temperature 200 °C", fontsize=7, color="tab:green")
     ax.set_xscale("log")
