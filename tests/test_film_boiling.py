@@ -105,3 +105,20 @@ def test_the_film_keeps_the_drop_off_the_hot_wall_and_without_it_the_drop_touche
     assert m["outcome_family"]["value"] == "film" and m["outcome_contact_max"]["value"] < 3
     assert m["outcome_gap_min"]["value"] > 0.1  # its lowest particles stayed above the wall's dx/2
     assert b["outcome_family"]["value"] == "contact" and b["outcome_contact_max"]["value"] >= 5
+
+
+def test_summation_density_next_to_a_wall_counts_the_walls_volume():
+    """Gas at rest on a wall with the summation density: the first layers keep rho_0 (within
+    1 %); without the walls' share of the kernel they read 24 % low (measured)."""
+    from sphkit.simulation import Simulation
+
+    raw = load_raw(Path(__file__).resolve().parents[1] / "cases" / "heated_wall_2d.yaml",
+                   ["physics.continuity.summation=[air]"])
+    sim = Simulation(case_from(raw))
+    sim.setup()
+    sim.evaluate()
+    P = sim.particles
+    near = (P["mobile"] == 1) & (P["x"][:, 1] < 1.0 * sim.dx)
+    rho0 = sim.phases["rho0"][0]
+    assert near.sum() > 10
+    assert np.max(np.abs(P["rho"][near] / rho0 - 1.0)) < 0.01
