@@ -30,9 +30,9 @@ def test_film_pressure_is_the_squeeze_film_parabola_of_each_footprint():
     idx = carried_particles(x, phase, mobile, 0, 0.0, DX)
     assert sorted(idx) == list(range(14))  # the particle 5 dx up is not carried
     m = np.full(len(x), 700.0 * DX * DX)
-    dudt, gap, mdot = np.zeros_like(x), np.zeros(len(x)), np.zeros(len(x))
+    dudt, mdot = np.zeros_like(x), np.zeros(len(x))
     collapsed, thinnest, stiff = film_forces(idx, x, m, T_W, T_B, H_V, K_V, MU_V, RHO_V, 0.0, DX, 0.02,
-                                             dudt, gap, mdot)
+                                             dudt, mdot)
     assert collapsed == 0 and thinnest == pytest.approx(delta) and stiff > 0
     flux = K_V * (T_W - T_B) / (H_V * delta)
     for members in (np.arange(9), np.arange(9, 14)):
@@ -48,9 +48,9 @@ def test_film_pressure_is_the_squeeze_film_parabola_of_each_footprint():
 def test_a_collapsed_film_is_counted_and_its_pressure_held():
     x = row(0.0, 5, 0.0)  # sitting on the wall: no film
     idx = carried_particles(x, np.zeros(5, np.int64), np.ones(5, np.int64), 0, 0.0, DX)
-    dudt, gap, mdot = np.zeros_like(x), np.zeros(5), np.zeros(5)
+    dudt, mdot = np.zeros_like(x), np.zeros(5)
     collapsed, thinnest, _ = film_forces(idx, x, np.ones(5), T_W, T_B, H_V, K_V, MU_V, RHO_V, 0.0, DX,
-                                         0.02, dudt, gap, mdot)
+                                         0.02, dudt, mdot)
     assert collapsed == 5 and thinnest == pytest.approx(0.02 * DX)
     assert np.all(np.isfinite(dudt))
 

@@ -74,10 +74,10 @@ def carried_particles(x, phase, mobile, liquid, y_w, dx):
 
 
 @njit(cache=True)
-def film_forces(idx, x, m, T_wall_w, T_B, h_v, k_v, mu_v, rho_v, y_w, dx, delta_min,
-                dudt, gap, mdot):
-    """Film thickness, pressure force and vapour rate of each carried particle (idx by x);
-    returns (collapsed count, smallest film [m], largest force/mass ratio for the dt limit)."""
+def film_forces(idx, x, m, T_wall_w, T_B, h_v, k_v, mu_v, rho_v, y_w, dx, delta_min, dudt, mdot):
+    """Pressure force and vapour rate (mdot[j] for the j-th of idx) of each carried particle
+    (idx by x); returns (collapsed count, smallest film [m], largest force/mass ratio for the
+    dt limit)."""
     n = idx.size
     collapsed = 0
     thinnest = 1e300
@@ -101,8 +101,7 @@ def film_forces(idx, x, m, T_wall_w, T_B, h_v, k_v, mu_v, rho_v, y_w, dx, delta_
             p = 6.0 * mu_v * flux * max(L * L - s * s, 0.0) / (rho_v * d * d * d)
             force = p * dx  # per unit depth
             dudt[a, 1] += force / m[a]
-            gap[a] = d
-            mdot[a] = flux * dx
+            mdot[j] = flux * dx
             stiff = max(stiff, 4.0 * force / (m[a] * d))
         start = end
     return collapsed, thinnest, stiff
@@ -110,21 +109,22 @@ def film_forces(idx, x, m, T_wall_w, T_B, h_v, k_v, mu_v, rho_v, y_w, dx, delta_
 
 @njit(cache=True)
 def release_vapour(idx, mdot, offsets, nb, w, phase, gas_role, m, rho, Y, dm, drho, dY):
-    """Each carried liquid particle gives its film's vapour to its gas neighbours (kernel
-    weights): the liquid loses what the gas gains."""
-    for a in idx:
+    """Each carried liquid particle (mdot[j] for the j-th of idx) gives its film's vapour to
+    its gas neighbours (kernel weights): the liquid loses what the gas gains."""
+    for j in range(idx.size):
+        a = idx[j]
         total = 0.0
         for k in range(offsets[a], offsets[a + 1]):
             if gas_role[phase[nb[k]]]:
                 total += w[k]
-        if total <= 0.0 or mdot[a] == 0.0:
-            mdot[a] = 0.0
+        if total <= 0.0 or mdot[j] == 0.0:
+            mdot[j] = 0.0
             continue
-        dm[a] -= mdot[a]
+        dm[a] -= mdot[j]
         for k in range(offsets[a], offsets[a + 1]):
             b = nb[k]
             if gas_role[phase[b]]:
-                share = mdot[a] * w[k] / total
+                share = mdot[j] * w[k] / total
                 dm[b] += share
                 drho[b] += rho[b] * share / m[b]
                 dY[b] += (1.0 - Y[b]) * share / m[b]
@@ -202,10 +202,10 @@ class FilmBoiling(Physics):
 
     def rates(self, sim):
         P, c, nb = sim.particles, self.config, sim.nbrs
-        mdot = np.zeros(P.n)
+        mdot = np.zeros(self.idx.size)  # the carried particles' only (film_gap was set in prepare)
         collapsed, thinnest, self.stiff = film_forces(
             self.idx, P["x"], P["m"], self.T_w, self.T_B, self.h_v, c.k_vapour, c.mu_vapour, self.rho_v,
-            c.wall_y, sim.dx, c.delta_min, P.rate("u"), P["film_gap"], mdot)
+            c.wall_y, sim.dx, c.delta_min, P.rate("u"), mdot)
         if c.vapour_to_gas:
             release_vapour(self.idx, mdot, nb.offsets, nb.idx, nb.w, P["phase"], self.gas_role, P["m"],
                            P["rho"], P["Y"], P.rate("m"), P.rate("rho"), P.rate("Y"))

@@ -125,6 +125,21 @@ def single_phase_wall(a, b, r, f, rx, ry, rz, dim, h, u, u_bc, m, rho, p, phase,
 
 
 @njit(inline="always")
+def interface_pair(a, b, ka, kb, r, rx, ry, rz, dim, h, u, rho, p, mu, c, alpha, eta2, p_int):
+    """What the multiphase forms share: the inter-particle pressure p~ = (rho_b p_a + rho_a p_b)
+    /(rho_a + rho_b) (plus p_int between phases), Monaghan's Pi_ab and the harmonic viscosity."""
+    pab = (rho[b] * p[a] + rho[a] * p[b]) / (rho[a] + rho[b])
+    if kb != ka:
+        pab += p_int
+    udotr = dot_diff(u, a, b, rx, ry, rz, dim)
+    pi_ab = artificial_viscosity(udotr, 1.0 / (r * r + eta2), alpha, h, 0.5 * (c[ka] + c[kb]),
+                                 0.5 * (rho[a] + rho[b]))
+    mab = mu[ka] + mu[kb]
+    eta_ab = 2.0 * mu[ka] * mu[kb] / mab if mab > 0.0 else 0.0
+    return pab, pi_ab, eta_ab
+
+
+@njit(inline="always")
 def hu_adams(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, alpha, eta2, p_int):
     """No viscous term across an evaporating interface (one side a gas the liquid feeds,
     continuity's `fed`): the normal velocity jumps by the Stefan flow there, and taken as a
@@ -138,14 +153,7 @@ def hu_adams(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, al
     va = m[a] / rho[a]
     vb = m[b] / rho[b]
     vv = va * va + vb * vb
-    pab = (rho[b] * p[a] + rho[a] * p[b]) / (rho[a] + rho[b])
-    if kb != ka:
-        pab += p_int
-    udotr = dot_diff(u, a, b, rx, ry, rz, dim)
-    pi_ab = artificial_viscosity(udotr, 1.0 / (r * r + eta2), alpha, h, 0.5 * (c[ka] + c[kb]),
-                                 0.5 * (rho[a] + rho[b]))
-    mab = mu[ka] + mu[kb]
-    eta_ab = 2.0 * mu[ka] * mu[kb] / mab if mab > 0.0 else 0.0
+    pab, pi_ab, eta_ab = interface_pair(a, b, ka, kb, r, rx, ry, rz, dim, h, u, rho, p, mu, c, alpha, eta2, p_int)
     fp = -(vv / m[a] * pab + m[b] * pi_ab) * f
     visc = vv / m[a] * eta_ab * f
     if fed[ka] != fed[kb]:  # no viscous coupling across an evaporating interface
@@ -170,14 +178,7 @@ def volume_product(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, f
     floor in the planar impact: 2 particles at 2.7 us; p~ does not.)"""
     ka, kb = phase[a], phase[b]
     vb = m[b] / rho[b]
-    pab = (rho[b] * p[a] + rho[a] * p[b]) / (rho[a] + rho[b])
-    if kb != ka:
-        pab += p_int
-    udotr = dot_diff(u, a, b, rx, ry, rz, dim)
-    pi_ab = artificial_viscosity(udotr, 1.0 / (r * r + eta2), alpha, h, 0.5 * (c[ka] + c[kb]),
-                                 0.5 * (rho[a] + rho[b]))
-    mab = mu[ka] + mu[kb]
-    eta_ab = 2.0 * mu[ka] * mu[kb] / mab if mab > 0.0 else 0.0
+    pab, pi_ab, eta_ab = interface_pair(a, b, ka, kb, r, rx, ry, rz, dim, h, u, rho, p, mu, c, alpha, eta2, p_int)
     vv = 2.0 * vb / rho[a]  # 2 V_a V_b / m_a
     fp = -(vv * pab + m[b] * pi_ab) * f
     visc = vv * eta_ab * f

@@ -160,12 +160,13 @@ class ImpactOutcome(Physics):
 
     def _sample(self, sim):
         P, nb, c = sim.particles, sim.nbrs, self.config
-        parts = pieces(nb.offsets, nb.idx, nb.r, self.liquid(sim), P["m"], c.link * sim.dx)
+        liquid = self.liquid(sim)
+        parts = pieces(nb.offsets, nb.idx, nb.r, liquid, P["m"], c.link * sim.dx)
         if parts.members:
             film = int(sim.shared.get("film_collapsed", -1))
             self.history.append(measure(sim.t, P["x"], P["u"], P["m"], parts, self.m0, c, sim.dx,
                                         self.D, self.U, film))
-            self.margins.append(self.domain_margin(sim, P["x"][self.liquid(sim)]))
+            self.margins.append(self.domain_margin(sim, P["x"][liquid]))
 
     def domain_margin(self, sim, x: np.ndarray) -> float:
         """The liquid's closest approach, in D, to the top of the domain and to the sides (the

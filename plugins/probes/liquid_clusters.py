@@ -18,18 +18,10 @@ from scipy.sparse.csgraph import connected_components
 @njit(cache=True)
 def linked_pairs(offsets, idx, r, sel, link):
     """(a, b) of the listed pairs with both ends selected and r <= link (each pair once)."""
-    n = offsets.size - 1
+    ia = np.empty(idx.size, np.int64)
+    ib = np.empty(idx.size, np.int64)
     count = 0
-    for a in range(n):
-        if sel[a]:
-            for k in range(offsets[a], offsets[a + 1]):
-                b = idx[k]
-                if b > a and sel[b] and r[k] <= link:
-                    count += 1
-    ia = np.empty(count, np.int64)
-    ib = np.empty(count, np.int64)
-    count = 0
-    for a in range(n):
+    for a in range(offsets.size - 1):
         if sel[a]:
             for k in range(offsets[a], offsets[a + 1]):
                 b = idx[k]
@@ -37,7 +29,7 @@ def linked_pairs(offsets, idx, r, sel, link):
                     ia[count] = a
                     ib[count] = b
                     count += 1
-    return ia, ib
+    return ia[:count], ib[:count]
 
 
 @dataclass(frozen=True)

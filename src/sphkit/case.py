@@ -317,16 +317,23 @@ def format_errors(err: ValidationError, model: type[BaseModel] | None = None) ->
     return "invalid case:\n" + "\n".join(lines)
 
 
-def load_raw(path: str | Path, overrides: list[str] = ()) -> dict:
-    path = Path(path)
+def read_mapping(path: Path, what: str, shape: str, error: type[Exception] | None = None) -> dict:
+    """A YAML file that must hold a mapping (a case or a sweep file), or `error` saying why not."""
+    error = error or CaseError
     if not path.exists():
-        raise CaseError(f"case file {str(path)!r} does not exist")
+        raise error(f"{what} file {str(path)!r} does not exist")
     try:
         raw = yaml.safe_load(path.read_text()) or {}
     except yaml.YAMLError as exc:
-        raise CaseError(f"{path}: not valid YAML: {exc}") from exc
+        raise error(f"{path}: not valid YAML: {exc}") from None
     if not isinstance(raw, dict):
-        raise CaseError(f"{path}: a case file is a mapping of sections")
+        raise error(f"{path}: a {what} file is a mapping {shape}")
+    return raw
+
+
+def load_raw(path: str | Path, overrides: list[str] = ()) -> dict:
+    path = Path(path)
+    raw = read_mapping(path, "case", "of sections")
     for text in overrides:
         keys, value = parse_override(text)
         try:

@@ -18,10 +18,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from ..case import CaseError, format_errors
+from ..case import CaseError, format_errors, read_mapping
 
 
 class SweepError(Exception):
@@ -146,14 +145,7 @@ def expand(spec: SweepFile) -> list[Point]:
 def load_sweep(path: str | Path) -> Sweep:
     """Read and validate a sweep file (not its cases: see `check_points`)."""
     path = Path(path)
-    if not path.exists():
-        raise SweepError(f"sweep file {str(path)!r} does not exist")
-    try:
-        raw = yaml.safe_load(path.read_text()) or {}
-    except yaml.YAMLError as exc:
-        raise SweepError(f"{path}: not valid YAML: {exc}") from None
-    if not isinstance(raw, dict):
-        raise SweepError(f"{path}: a sweep file is a mapping (base, set, grid/points, ...)")
+    raw = read_mapping(path, "sweep", "(base, set, grid/points, ...)", SweepError)
     try:
         spec = SweepFile.model_validate(raw)
     except ValidationError as exc:
