@@ -33,8 +33,8 @@ SEED = {"cold_2ms": "deposition", "cold_5ms": "contact-splash", "cold_50ms": "co
 D = 5.0e-5
 
 
-def run(case: str, per_d: int, sets: list[str], reuse: bool, threads: int) -> Path:
-    out = WORK / f"{case}_{per_d}"
+def run(case: str, per_d: int, sets: list[str], reuse: bool, threads: int, out: Path | None = None) -> Path:
+    out = out or WORK / f"{case}_{per_d}"
     summary = out / "summary.json"
     if reuse and summary.exists() and json.loads(summary.read_text())["status"] == "completed":
         return out

@@ -13,11 +13,17 @@ from sphkit.cli import main
 
 
 def test_shipped_cases_validate(case_raw):
-    paths = sorted(CASES.glob("*.yaml"))
-    assert len(paths) >= 9
+    """Every case file, those in subfolders (the six impacts) included; sweep files are not cases."""
+    paths = sorted(p for p in CASES.rglob("*.yaml") if p.parent.name != "sweeps")
+    assert len(paths) >= 15 and any(p.parent.name == "drop_impact" for p in paths)
+    names = set()
     for path in paths:
-        case, _, _ = validate_case(case_raw(path.name))
-        assert case.name == path.stem  # outputs default to runs/<name>: keep them distinct
+        rel = path.relative_to(CASES)
+        case, _, _ = validate_case(case_raw(str(rel)))
+        # outputs default to runs/<name>: keep them distinct (drop_impact/cold_2ms -> drop_impact_cold_2ms)
+        assert case.name == "_".join(rel.with_suffix("").parts)
+        names.add(case.name)
+    assert len(names) == len(paths)
 
 
 def test_out_of_range_value_names_field_and_range():
