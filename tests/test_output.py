@@ -204,3 +204,38 @@ def test_a_particle_inside_a_wall_is_counted():
     guards.check(sim)
     assert guards.in_walls == 1 and guards.summary()["fluid_in_walls_max"] == 1
     assert any("crossed a wall" in w for w in guards.warnings)
+
+
+def test_fluid_in_tension_is_counted_and_warned_with_two_phases():
+    """The share of fluid below zero absolute pressure goes into the guards; with two fluid
+    phases (no free surface to excuse it) above 1 % it warns and names the background
+    pressure. A drop at rest at its background pressure has none."""
+    import numpy as np
+    from conftest import case_from
+    from sphkit.guards import Guards
+    from sphkit.simulation import Simulation
+    from sphkit.case import load_raw
+    raw = load_raw(CASES / "drop_in_gas_rest.yaml", ["resolution.nx=16"])
+    sim = Simulation(case_from(raw))
+    sim.setup()
+    assert len(sim.scene.fluid_phases) == 2
+    guards = Guards.for_case(sim.case, stream=None)
+    sim.evaluate()
+    guards.check(sim)
+    assert guards.tension == 0.0 and not guards.warnings
+    P = sim.particles
+    fluid = np.flatnonzero(P["mobile"] == 1)
+    P["p"][fluid[::20]] = -1.0  # 5 % of the fluid in tension
+    guards.check(sim)
+    assert guards.tension == pytest.approx(fluid[::20].size / fluid.size)
+    assert guards.summary()["fluid_below_zero_pressure_max"] == guards.tension
+    assert any("below zero absolute pressure" in w and "p_background" in w for w in guards.warnings)
+    # one fluid phase: a free surface dips below zero as a matter of course; counted, no warning
+    sim = Simulation(case_from(still_water(12)))
+    sim.setup()
+    guards = Guards.for_case(sim.case, stream=None)
+    sim.evaluate()
+    P = sim.particles
+    P["p"][np.flatnonzero(P["mobile"] == 1)[::10]] = -1.0
+    guards.check(sim)
+    assert guards.tension > 0.05 and not guards.warnings

@@ -6,7 +6,14 @@ sound speed is too low for the flow: the water-box test case reached 10 %), and 
 particles outside the domain on its non-periodic axes (splashed out of a container, or through
 a wall) and fluid particles inside a wall (nearer than 0.5 dx to a wall particle: also walls
 inside the domain), and the largest Mach number |u|/c of a fluid particle against its phase's sound speed
-(above sqrt(DENSITY_WARN) = 0.17 the density varies by about Ma^2 > 3 %). All go into
+(above sqrt(DENSITY_WARN) = 0.17 the density varies by about Ma^2 > 3 %), and the share of the
+fluid below zero absolute pressure (where a run has a pressure field): tension makes SPH
+particles clump (the tensile instability; the 2 m/s drop impact blew apart with 83 % of its
+liquid in tension, docs/impact.md), and a background pressure above the largest pressure
+swing (rho c U at an impact) keeps the fluid out of it. That warning only with several fluid
+phases: a single-phase free surface is held at p = 0 and dips below it as a matter of course
+(the dam break at a/10: 89 % of the water at p < 0 in one snapshot, its front within 5 % of
+the experiment). All go into
 summary.json (`guards`), the first two into the progress line, with a warning printed once
 when a level is crossed.
 """
@@ -51,6 +58,24 @@ def measure(rho, phase, mobile, rho0, x, lo, hi, bounded, u, c):
     return dev, out, np.sqrt(mach2)
 
 
+#: share of the fluid below zero absolute pressure above which a run warns
+TENSION_WARN = 0.01
+
+
+@njit(cache=True)
+def tension_share(p, mobile):
+    """Share of the fluid particles with p < 0 (absolute: p includes the background pressure)."""
+    n = 0
+    below = 0
+    for i in range(mobile.size):
+        if mobile[i] != 1:
+            continue
+        n += 1
+        if p[i] < 0.0:
+            below += 1
+    return below / n if n else 0.0
+
+
 #: a fluid particle closer than this (in dx) to a wall particle is inside the wall: the first
 #: fluid layer sits a whole dx from the first wall layer's centres
 WALL_DEPTH = 0.5
@@ -84,6 +109,8 @@ class Guards:
     max_mach: float = 0.0
     in_walls: int = 0
     max_in_walls: int = 0
+    tension: float = 0.0
+    max_tension: float = 0.0
     warnings: list[str] = field(default_factory=list)
 
     @classmethod
@@ -116,6 +143,15 @@ class Guards:
             if self.max_outside == 0:
                 self._warn(f"{out} fluid particle(s) left the domain at step {sim.step} (t = {sim.t:.4g} s)")
             self.max_outside = out
+        if "p" in P:
+            self.tension = tension_share(P["p"], P["mobile"])
+            if self.tension > self.max_tension:
+                if self.tension > TENSION_WARN >= self.max_tension and len(sim.scene.fluid_phases) > 1:
+                    self._warn(f"{100 * self.tension:.1f} % of the fluid is below zero absolute pressure at step "
+                               f"{sim.step} (t = {sim.t:.4g} s; warning above {100 * TENSION_WARN:g} %): tension "
+                               "makes particles clump; raise the background pressure (phases.<name>.p_background) "
+                               "above the largest pressure swing (about rho c U where a fluid hits a wall)")
+                self.max_tension = self.tension
         if sim.scene.n_wall and sim.nbrs.offsets is not None and sim.nbrs.offsets.size == P.n + 1:
             nb = sim.nbrs
             self.in_walls = inside_walls(nb.offsets, nb.idx, nb.r, P["mobile"], WALL_DEPTH * sim.dx)
@@ -137,6 +173,8 @@ class Guards:
                 "fluid_outside_domain_end": self.outside,
                 "fluid_in_walls_max": self.max_in_walls,
                 "fluid_in_walls_end": self.in_walls,
+                "fluid_below_zero_pressure_max": self.max_tension,
+                "fluid_below_zero_pressure_end": self.tension,
                 "max_mach": self.max_mach,
                 "mach_warn_level": MACH_WARN,
                 "warnings": list(self.warnings)}
