@@ -169,6 +169,7 @@ def test_generated_loops_are_cached_between_processes(tmp_path):
     raw["time"] = {"t_end": 1.0, "max_steps": 3}
     case.write_text(yaml.safe_dump(raw))
     env = dict(os.environ, SPHKIT_CACHE_DIR=str(tmp_path / "loops"))
+    env.pop("NUMBA_CACHE_DIR", None)  # numba then caches beside the modules, where this test looks
 
     def run(out: str) -> dict[str, float]:
         subprocess.run([sys.executable, "-m", "sphkit.cli", "run", str(case), "--out", str(tmp_path / out),
