@@ -18,6 +18,7 @@ import argparse
 import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 import yaml
@@ -28,28 +29,37 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from impact import D, DOCS, ROOT, fmt, liquid_state, run  # noqa: E402
 
 WORK = ROOT / "benchmarks" / "work" / "impact_acoustics"
-#: name -> (liquid c [m/s] or None for the case's own, gas c or None, background pressure [Pa] or
-#: None), as run at U = 2 m/s; at another impact speed U the sound speeds scale with U/(2 m/s) and
-#: the background pressure with its square (pb30 and cl40_pb60 are 1.08 rho_l c_l U, the
-#: water-hammer pressure and a little more)
-VARIANTS = {
-    "base": (None, None, None),          # the case as shipped: c_l = 10 U, common stiffness, 1 kPa
-    "cg100": (None, 100.0, None),
-    "cg250": (None, 250.0, None),
-    "cg980": (None, 980.0, None),
-    "cs20": (None, 20.0, None),          # one sound speed in both phases (common_speed)
-    "pb30": (None, None, 3.0e4),         # p_b >= rho_l c_l U (27.7 kPa at 2 m/s)
-    "cl40": (40.0, 490.0, None),
-    "cl40_pb60": (40.0, 490.0, 6.0e4),
-    "cl80_pb120": (80.0, 490.0, 1.2e5),
+#: name -> (U, f) -> (liquid c [m/s], gas c [m/s], background pressure in both phases [Pa]), None
+#: for the case's own; U the impact speed, f the case's continuity sound_speed_factor. "former" is
+#: the scenes' setting before stop 20 (c_l = f U, the gas at the common stiffness, 1 kPa); the
+#: others vary it as run at U = 2 m/s (sound speeds in units of U, pressures of U^2: pb30 and
+#: cl40_pb60 are 1.08 rho_l c_l U, just above the water hammer); "base" is the case as shipped
+#: (since stop 20: c_l = 20 U, p_b = 1.5e4 U^2 Pa, the gas at the common stiffness).
+VARIANTS: dict[str, Callable[[float, float], tuple]] = {
+    "base": lambda U, f: (None, None, None),
+    "former": lambda U, f: (f * U, None, 1000.0),
+    "cg100": lambda U, f: (10 * U, 50 * U, 1000.0),
+    "cg250": lambda U, f: (10 * U, 125 * U, 1000.0),
+    "cg980": lambda U, f: (10 * U, 490 * U, 1000.0),
+    "cs20": lambda U, f: (10 * U, 10 * U, 1000.0),     # one sound speed in both phases
+    "pb30": lambda U, f: (10 * U, None, 7500 * U * U),
+    "cl40": lambda U, f: (20 * U, 245 * U, 1000.0),
+    "cl40_pb60": lambda U, f: (20 * U, 245 * U, 1.5e4 * U * U),
+    "cl80_pb120": lambda U, f: (40 * U, 245 * U, 3.0e4 * U * U),
 }
 
 
-def scaled(case: str, variant: str) -> tuple[float | None, float | None, float | None]:
+def scaled(case: str, variant: str, shown: bool = False) -> tuple[float | None, float | None, float | None]:
+    """The variant's (c_l, c_g, p_b) for this case; shown: the case's own values in place of None
+    where the case file sets them."""
     raw = yaml.safe_load((ROOT / "cases" / "drop_impact" / f"{case}.yaml").read_text())
-    k = raw["parameters"]["U"] / 2.0
-    c_l, c_g, p_b = VARIANTS[variant]
-    return (c_l and c_l * k, c_g and c_g * k, p_b and p_b * k * k)
+    f = ((raw.get("physics") or {}).get("continuity") or {}).get("sound_speed_factor", 10.0)
+    c_l, c_g, p_b = VARIANTS[variant](raw["parameters"]["U"], f)
+    if shown:
+        liquid = raw["phases"]["liquid"]
+        c_l = c_l if c_l is not None else liquid.get("sound_speed")
+        p_b = p_b if p_b is not None else liquid.get("p_background")
+    return c_l, c_g, p_b
 
 
 def overrides(case: str, variant: str) -> list[str]:
@@ -87,9 +97,9 @@ def row(case: str, variant: str, per_d: int, out: Path) -> str:
     beta = np.asarray(ser["spreading_factor"])
     at = [float(np.interp(x, tt, beta)) if tt[-1] >= x else None for x in (1.0, 2.0)]
     q = liquid_state(r) if s["status"] == "completed" else {}
-    c_l, c_g, p_b = scaled(case, variant)
-    return (f"| {variant} | {fmt(c_l) if c_l else '10 U'} | {fmt(c_g) if c_g else 'common B'} | "
-            f"{fmt(p_b) if p_b else '1000'} | {per_d} | {s['status']} | {m.get('outcome', '-')} | "
+    c_l, c_g, p_b = scaled(case, variant, shown=True)
+    return (f"| {variant} | {fmt(c_l) if c_l else 'case'} | {fmt(c_g) if c_g else 'common B'} | "
+            f"{fmt(p_b) if p_b else 'case'} | {per_d} | {s['status']} | {m.get('outcome', '-')} | "
             f"{fmt(m.get('beta_max'))} ({fmt(m.get('t_beta_max'), '.2f')}) | {fmt(at[0])} | {fmt(at[1])} | "
             f"{fmt(m.get('outcome_main_fraction'))} | {fmt(m.get('outcome_stray_fraction'))} | "
             f"{fmt(q.get('rho_p99'))} | {fmt(q.get('below_zero'))} | {below_floor(r)} | {s.get('steps')} | "

@@ -12,15 +12,20 @@ parameters: {D: 5e-05, U: 50.0}
 domain: {lo: [-0.0002, 0.0], hi: [0.0002, 0.0001], periodic: [true, false]}
 resolution: {dx: 3.125e-06, h_over_dx: 1.3, kernel: cubic_spline}
 materials: {pair: iso-octane/air}
+# The liquid's sound speed is 20 U and both phases share a background pressure just above the
+# water hammer rho_l c_l U (1.5e4 U^2 Pa), so the liquid never goes into tension; the gas keeps
+# the automatic common stiffness. With 10 U and 1 kPa (the earlier setting) 19-64 % of the liquid
+# went below zero pressure and the 5 m/s and 1 m/s scenes blew apart at 12 per D
+# (docs/impact.md, 'Sound speeds and background pressure'; benchmarks/impact_acoustics.py).
 phases:
-  liquid: {p_background: 1000.0}
-  gas: {p_background: 1000.0}
+  liquid: {p_background: 3.75e+07, sound_speed: 1000}
+  gas: {p_background: 3.75e+07}
 gravity: [0.0, -9.81]
 bodies:
   - {name: air, shape: box, lo: [-0.0002, 0.0], hi: [0.0002, 0.0001], phase: gas, temperature: 293.15,
      fields: {Y: 0.0}}
   - {name: drop, shape: circle, center: [0.0, 3.2e-5], radius: 2.5e-5, phase: liquid,
-     velocity: [0.0, -50.0], pressure: 1752.0, temperature: 293.15}  # p_background + sigma/R
+     velocity: [0.0, -50.0], pressure: 37500752, temperature: 293.15}  # p_background + sigma/R
   - {name: wall, shape: box, role: wall, lo: [-0.0002, -1.25e-5], hi: [0.0002, 0.0], temperature: 523.15}
   - {name: lid, shape: box, role: wall, lo: [-0.0002, 0.0001], hi: [0.0002, 0.0001125]}
 physics:

@@ -12,6 +12,13 @@ name: impact_regimes
 base: ../drop_impact/hot_5ms.yaml
 set:
   output.pictures: 2
+  # the map in docs/ was run with the scenes' acoustic setting before stop 20 (liquid c = 10 U from
+  # sound_speed_factor, 1 kPa background): kept here so that it reproduces. The scenes now set
+  # c_l = 20 U and p_b = 1.5e4 U^2 Pa (docs/impact.md); a map with that needs both per point.
+  phases.liquid.sound_speed: null
+  phases.liquid.p_background: 1000.0
+  phases.gas.p_background: 1000.0
+  bodies.1.pressure: 1752.0
   resolution.dx: 6.25e-6          # 8 particles per D: a map in about half an hour on 2 cores
                                    # (the scenes' own 16 per D costs 8x)
 points:                            # U (the drop's y velocity) and t_end = 3 D/U
