@@ -47,23 +47,8 @@ def run(case: str, per_d: int, sets: list[str], reuse: bool, threads: int, out: 
 
 
 def liquid_state(r) -> dict:
-    """Largest |rho/rho_0 - 1| of the liquid (the 99th percentile over particles, at the worst
-    snapshot, and the single worst particle) and the largest share below zero pressure."""
-    names = r.phase_names
-    k = names.index(r.case["analysis"]["impact_outcome"]["phase"])
-    rho0 = None
-    p99 = worst = tension = 0.0
-    for i in range(len(r.snapshots)):
-        s = r.snapshot(i)
-        liq = (s["phase"] == k) & (s["mobile"] == 1)
-        if not liq.any():
-            continue
-        if rho0 is None:
-            rho0 = float(np.median(s["rho"][liq]))  # the drop's initial density (rho_0 + p0/c^2)
-        dev = np.abs(s["rho"][liq] / rho0 - 1.0)
-        p99, worst = max(p99, float(np.percentile(dev, 99))), max(worst, float(dev.max()))
-        tension = max(tension, float(np.mean(s["p"][liq] < 0.0)))
-    return {"rho_p99": p99, "rho_max": worst, "below_zero": tension}
+    """The impacting phase's compression and tension over the snapshots (Run.compression)."""
+    return r.compression(r.case["analysis"]["impact_outcome"]["phase"])
 
 
 def row(case: str, per_d: int, out: Path) -> dict:

@@ -7,7 +7,7 @@ the liquid's compression and tension, and the cost.
 Runs cases/drop_impact/<case>.yaml once per variant (sound speeds of liquid and gas, one
 background pressure in both phases; the drop's initial pressure follows, p_b + sigma/R) and
 resolution into benchmarks/work/impact_acoustics/<case>_<variant>_<per-d>/, one thread per
-run, `--jobs` at a time, and writes docs/impact_acoustics.md: outcome, beta_max and beta at
+run, `--jobs` at a time, and writes docs/impact_acoustics_<case>.md: outcome, beta_max and beta at
 1 and 2 D/U, main piece and strays, the liquid's |rho/rho_0 - 1| (99th percentile at the worst
 snapshot), the largest share of liquid below zero absolute pressure, the most liquid
 particles below the floor's surface in a snapshot, steps and wall time.
@@ -49,10 +49,13 @@ VARIANTS: dict[str, Callable[[float, float], tuple]] = {
 }
 
 
-def scaled(case: str, variant: str, shown: bool = False) -> tuple[float | None, float | None, float | None]:
+def case_raw(case: str) -> dict:
+    return yaml.safe_load((ROOT / "cases" / "drop_impact" / f"{case}.yaml").read_text())
+
+
+def scaled(raw: dict, variant: str, shown: bool = False) -> tuple[float | None, float | None, float | None]:
     """The variant's (c_l, c_g, p_b) for this case; shown: the case's own values in place of None
     where the case file sets them."""
-    raw = yaml.safe_load((ROOT / "cases" / "drop_impact" / f"{case}.yaml").read_text())
     f = ((raw.get("physics") or {}).get("continuity") or {}).get("sound_speed_factor", 10.0)
     c_l, c_g, p_b = VARIANTS[variant](raw["parameters"]["U"], f)
     if shown:
@@ -63,8 +66,8 @@ def scaled(case: str, variant: str, shown: bool = False) -> tuple[float | None, 
 
 
 def overrides(case: str, variant: str) -> list[str]:
-    c_l, c_g, p_b = scaled(case, variant)
-    raw = yaml.safe_load((ROOT / "cases" / "drop_impact" / f"{case}.yaml").read_text())
+    raw = case_raw(case)
+    c_l, c_g, p_b = scaled(raw, variant)
     sets = []
     if c_l is not None:
         sets.append(f"phases.liquid.sound_speed={c_l}")
@@ -97,7 +100,7 @@ def row(case: str, variant: str, per_d: int, out: Path) -> str:
     beta = np.asarray(ser["spreading_factor"])
     at = [float(np.interp(x, tt, beta)) if tt[-1] >= x else None for x in (1.0, 2.0)]
     q = liquid_state(r) if s["status"] == "completed" else {}
-    c_l, c_g, p_b = scaled(case, variant, shown=True)
+    c_l, c_g, p_b = scaled(case_raw(case), variant, shown=True)
     return (f"| {variant} | {fmt(c_l) if c_l else 'case'} | {fmt(c_g) if c_g else 'common B'} | "
             f"{fmt(p_b) if p_b else 'case'} | {per_d} | {s['status']} | {m.get('outcome', '-')} | "
             f"{fmt(m.get('beta_max'))} ({fmt(m.get('t_beta_max'), '.2f')}) | {fmt(at[0])} | {fmt(at[1])} | "

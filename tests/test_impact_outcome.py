@@ -147,21 +147,6 @@ def test_evaporated_fraction_from_the_mass_lost():
     assert s.evaporated == pytest.approx(0.2)
 
 
-def _liquid_tension_and_compression(run) -> tuple[float, float]:
-    """(largest share of the liquid below zero absolute pressure in a snapshot, 99th percentile
-    of |rho/rho_0 - 1| of the liquid at its worst snapshot)."""
-    k = run.phase_names.index("liquid")
-    tension = p99 = 0.0
-    rho0 = None
-    for i in range(len(run.snapshots)):
-        s = run.snapshot(i)
-        liq = (s["phase"] == k) & (s["mobile"] == 1)
-        rho0 = rho0 if rho0 is not None else float(np.median(s["rho"][liq]))
-        tension = max(tension, float(np.mean(s["p"][liq] < 0.0)))
-        p99 = max(p99, float(np.percentile(np.abs(s["rho"][liq] / rho0 - 1.0), 99)))
-    return tension, p99
-
-
 @pytest.mark.slow
 def test_impact_scene_keeps_its_liquid_out_of_tension(tmp_path):
     """The 2 m/s cold impact (8 per D, to 1.5 D/U) with the shipped acoustic setting (c_l = 20 U,
@@ -171,10 +156,10 @@ def test_impact_scene_keeps_its_liquid_out_of_tension(tmp_path):
     from conftest import run_case_file
     sets = ["resolution.dx=6.25e-6", "time.t_end=3.75e-5", "output.snapshots=15"]
     run_case_file("drop_impact/cold_2ms.yaml", tmp_path / "now", *sets)
-    tension, p99 = _liquid_tension_and_compression(sphkit.open_run(tmp_path / "now"))
-    assert tension < 0.005 and p99 < 0.05, (tension, p99)
+    now = sphkit.open_run(tmp_path / "now").compression("liquid")
+    assert now["below_zero"] < 0.005 and now["rho_p99"] < 0.05, now
     former = ["phases.liquid.sound_speed=null", "phases.liquid.p_background=1000.0",
               "phases.gas.p_background=1000.0", "bodies.1.pressure=1752.0"]
     run_case_file("drop_impact/cold_2ms.yaml", tmp_path / "former", *sets, *former)
-    tension, _ = _liquid_tension_and_compression(sphkit.open_run(tmp_path / "former"))
-    assert tension > 0.05, tension
+    former = sphkit.open_run(tmp_path / "former").compression("liquid")
+    assert former["below_zero"] > 0.05, former

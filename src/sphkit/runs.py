@@ -130,6 +130,27 @@ class Run:
             s = g[name]
             return {"time": float(s.attrs["time"]), "step": int(s.attrs["step"]), **{k: s[k][()] for k in s}}
 
+    def compression(self, phase: str) -> dict[str, float]:
+        """How far one phase's mobile particles strayed over the snapshots: `rho_p99`, the 99th
+        percentile of |rho/rho_0 - 1| at the worst snapshot (rho_0 the phase's median density in
+        the first snapshot that has it: its start at p0, not the reference density), `rho_max`,
+        the single worst particle, and `below_zero`, the largest share below zero absolute pressure."""
+        k = self.phase_names.index(phase)
+        rho0 = None
+        out = {"rho_p99": 0.0, "rho_max": 0.0, "below_zero": 0.0}
+        for i in range(len(self.snapshots)):
+            s = self.snapshot(i)
+            sel = (s["phase"] == k) & (s["mobile"] == 1)
+            if not sel.any():
+                continue
+            if rho0 is None:
+                rho0 = float(np.median(s["rho"][sel]))
+            dev = np.abs(s["rho"][sel] / rho0 - 1.0)
+            out["rho_p99"] = max(out["rho_p99"], float(np.percentile(dev, 99)))
+            out["rho_max"] = max(out["rho_max"], float(dev.max()))
+            out["below_zero"] = max(out["below_zero"], float(np.mean(s["p"][sel] < 0.0)))
+        return out
+
 
 def open_run(path: str | Path) -> Run:
     """A finished (or failed, or checkpointed) run directory."""
