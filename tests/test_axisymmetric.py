@@ -139,8 +139,7 @@ def test_drop_at_rest_finds_the_laplace_jump_of_a_sphere(tmp_path):
     (mean over the second half) against 2 sigma / R within 5 % (measured 1.5 %; at 10 t_c it
     reads 6.6 %, docs/axisymmetric.md), no particle across the axis or out of the drop, the
     spurious speed below 1e-2 sigma/mu (measured 5.2e-3; the 1e-3 goal is not met here).
-    Without the azimuthal curvature -n_r/r the drop settles near sigma / R, and the same
-    tolerance fails: measured 52 % low (the second half of this test)."""
+    Without the azimuthal curvature the same tolerance fails (the slow test below)."""
     res = _rest(tmp_path, "hoop")
     m, s = res.metrics, res.summary
     assert s["status"] == "completed"
@@ -148,5 +147,11 @@ def test_drop_at_rest_finds_the_laplace_jump_of_a_sphere(tmp_path):
     assert np.min(res.sim.particles["x"][res.sim.particles["mobile"] == 1, 0]) > 0
     assert m["pressure_jump"]["error"] < 0.05
     assert m["spurious_speed_drop"]["value"] < 1e-2
+
+
+@pytest.mark.slow
+def test_the_jump_check_fails_without_the_azimuthal_curvature(tmp_path):
+    """The check of the check above (-m slow, for the suite's five minutes): without -n_r/r the
+    drop settles near sigma / R and the 5 % tolerance fails (measured 52 % low)."""
     off = _rest(tmp_path, "no_hoop", "physics.surface_tension.hoop_curvature=false").metrics
     assert off["pressure_jump"]["error"] > 0.40

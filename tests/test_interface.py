@@ -66,7 +66,10 @@ def test_interface_repulsion_follows_the_scene(case_raw):
     assert p_int == pytest.approx(0.02 * sigma / 5.0e-4, rel=1e-6)
 
 
-@pytest.mark.parametrize("repulsion, holds", [(None, True), (0.0, False)])
+# the second case checks the check (without the repulsion the same test must fail): -m slow,
+# to keep the suite under five minutes on two cores
+@pytest.mark.parametrize("repulsion, holds", [(None, True),
+                                              pytest.param(0.0, False, marks=pytest.mark.slow)])
 def test_low_viscosity_drop_oscillates_and_holds_together(repulsion, holds, tmp_path):
     """Water drop, Oh = 0.005, 8 particles per diameter, 2.4 periods. At the defaults: no
     escaped particle, period within 10 % of omega^2 = 6 sigma/((rho_l + rho_g) R^3) (measured
