@@ -1,7 +1,9 @@
 # A square of viscous liquid (rho 1000, sigma of water, mu 0.2 Pa s: Ohnesorge ~ 1, so it
 # relaxes within a few capillary times) in air relaxes to a circle of radius L/sqrt(pi).
 # Laplace jump sigma/R in 2D. Periodic box of side 2L. nx = 71 gives 40 particles across the
-# circle's diameter; the default nx = 36 gives 20.
+# circle's diameter; the default nx = 36 gives 20. mu R / sigma = 1.5 ms; the run lasts 20 of it
+# (30 ms) and the probe averages the jump over its second half: at 5 ms the drop had not
+# relaxed (jump 0.955 sigma/R at 20 per D, 0.98-1.00 from 15 ms on; docs/interface.md).
 name: square_drop
 description: square drop relaxing to a circle under surface tension (2D, density ratio 833)
 dimension: 2
@@ -19,5 +21,5 @@ physics:
   continuity: {delta: 0.1}
 analysis:
   drop_check: {phase: liquid}  # R from the drop's own volume (L/sqrt(pi) = 0.564 mm at rho0)
-time: {t_end: 5.0e-3}
+time: {t_end: 30.0e-3}
 output: {snapshots: 10, pictures: 3, color_by: phase}

@@ -14,6 +14,14 @@ Wetting: next to a wall the unit normal is replaced by n^ = t_w sin(theta) - n_w
 (n_w the wall normal into the fluid, t_w the tangent toward the liquid), which makes the
 curvature drive the contact line to the angle theta (measured inside the liquid).
 dt limit 0.25 sqrt(rho_mean h^3 / (2 pi sigma)) (Brackbill et al. 1992).
+
+The force is a body force on both sides of the interface, so it is not pairwise antisymmetric:
+over a closed interface its sum is zero in the continuum (the integral of kappa n ds) but not
+in the discrete sum. Where every interface is closed (no walls) the net is removed, spread
+over the interface particles in proportion to V |g|, so the total momentum is conserved
+(without: a viscous square drop in a periodic box, 20 per D, drifts at 1.7 cm/s after 30 ms,
+4x its largest speed in its own frame; docs/interface.md). Next to walls the net is not zero
+(the wall takes the reaction of the contact line) and is left alone.
 """
 from __future__ import annotations
 
@@ -39,6 +47,10 @@ class SurfaceTensionConfig(PluginConfig):
                                       "axis_blend h (0: plain -n_r/r)")
     hoop_curvature: bool = F(True, description="axisymmetric runs: the azimuthal curvature -n_r/r (false only "
                                                "to verify that the tests detect its absence)")
+    zero_net_force: bool | None = F(
+        None, description="remove the net surface force, spread over the interface particles in proportion to "
+                          "V |g| (the total over closed interfaces is zero in the continuum, not in the discrete "
+                          "sum); none: on in planar and 3D scenes without walls, where every interface is closed")
 
 
 @njit(inline="always")
@@ -256,6 +268,7 @@ class SurfaceTension(Physics):
         theta = math.radians(self.config.contact_angle or 90.0)
         self.cos_t, self.sin_t = math.cos(theta), math.sin(theta)
         sim.shared["contact_angle_deg"] = self.config.contact_angle  # None: no wetting model
+        self._zero_net = self.zero_net_force(sim.scene)[0]
 
     def pair_terms(self, scene):
         wetting = scene.n_wall > 0
@@ -272,6 +285,38 @@ class SurfaceTension(Physics):
                                   finish=hoop_curvature, writes=("st_kappa", "rate:u"),
                                   args=("sigma", "r_axis", "colour", "liquid_only")))
         return terms
+
+    def zero_net_force(self, scene) -> tuple[bool, str]:
+        """Whether the net surface force is removed, and why (printed by `sphkit check`)."""
+        if self.config.zero_net_force is not None:
+            return self.config.zero_net_force, "set in the case"
+        if scene.n_wall:
+            return False, "off by default: walls take the reaction of a contact line, so the net is not zero"
+        if scene.axisymmetric:
+            return False, "off by default in axisymmetric runs (ring masses; not measured there)"
+        return True, "on by default: no walls, every interface is closed, so the net surface force is zero"
+
+    def plan_notes(self, scene):
+        on, why = self.zero_net_force(scene)
+        return [f"zero net surface force: {why}"]
+
+    def rates(self, sim):
+        """Subtract the net surface force (see the module docstring) after the generated loops."""
+        if not self._zero_net:
+            return
+        P = sim.particles
+        on = (P["st_valid"] == 1) & (P["mobile"] == 1)
+        if self.config.weighting == "liquid":
+            on &= self.colour[P["phase"]] > 0
+        if not on.any():
+            return
+        vol = P["m"][on] / P["rho"][on]
+        g = P["st_grad"][on]
+        net = self.sigma * (vol * P["st_kappa"][on]) @ g  # sum of V sigma kappa g, the force per unit depth
+        wgt = vol * np.sqrt(np.einsum("ij,ij->i", g, g))
+        total = wgt.sum()
+        if total > 0.0:
+            P.rate("u")[on] -= np.outer(wgt / (total * P["m"][on]), net)
 
     def pair_args(self, sim):
         return {"colour": self.colour, "heavy": self.config.weighting in ("heavy", "liquid"),

@@ -12,7 +12,10 @@ the case gives `radius`; sigma and mu of the drop's phase):
                      by +-15 % (water drop at rest, 20 per diameter); `pressure_jump_end` is
                      the value at the end
   spurious_speed     max |u| of the fluid at the end, in units of sigma/mu (reference 0)
-  spurious_speed_drop  the same over the drop's own particles (the gas's speeds excluded)
+  spurious_speed_drop  max |u - u_drop| over the drop's own particles, in the drop's frame (the
+                     gas's speeds excluded)
+  drop_speed         |u_drop|, the drop's centre-of-mass speed, in units of sigma/mu (reference 0:
+                     a drop at rest that moves as a whole shows a momentum error, not a current)
   escaped_particles  drop particles farther than R + 3 dx from x_c (reference 0)
   centroid_drift     |x_c(t_end) - x_c(0)| / R
 Axisymmetric runs: m is the ring mass, so m/rho is the ring volume; the centre is (0, z_c),
@@ -136,9 +139,14 @@ class DropCheck(Physics):
         tj, pj = np.array(self.jumps + [(sim.t, jump_end)]).T
         jump = float(np.nanmean(pj[tj >= 0.5 * sim.t]))
         speed = float(np.linalg.norm(P["u"][P["mobile"] == 1], axis=1).max())  # not mirror particles
-        speed_drop = float(np.linalg.norm(P["u"][drop], axis=1).max())
+        m_drop = P["m"][drop]
+        u_drop = (m_drop[:, None] * P["u"][drop]).sum(axis=0) / m_drop.sum()  # the drop's own velocity
+        if self.axi:
+            u_drop[0] = 0.0  # a ring's u_r is no translation
+        speed_drop = float(np.linalg.norm(P["u"][drop] - u_drop, axis=1).max())
         scale = mu / sigma if sigma > 0 and mu > 0 else float("nan")
         spurious, spurious_drop = speed * scale, speed_drop * scale
+        drop_speed = float(np.linalg.norm(u_drop)) * scale
         escaped = int(np.sum(drop & (d > R + 3 * sim.dx)))
         drift = float(np.linalg.norm(xc - self.x0) / R)
         out = {
@@ -149,6 +157,8 @@ class DropCheck(Physics):
                                "tolerance": c.spurious_tolerance},
             "spurious_speed_drop": {"value": spurious_drop, "reference": 0.0, "error": spurious_drop,
                                     "tolerance": c.spurious_tolerance},
+            "drop_speed": {"value": drop_speed, "reference": 0.0, "error": drop_speed,
+                           "tolerance": c.spurious_tolerance},
             "escaped_particles": {"value": escaped, "reference": 0, "error": escaped, "tolerance": 0},
             "centroid_drift": {"value": drift, "reference": 0.0, "error": drift, "tolerance": 0.02},
             "max_kinetic_energy": {"value": float(np.max(self.e)), "reference": float(self.e[0]),
