@@ -184,14 +184,47 @@ def plot(names: list[str]) -> None:
     plt.close(fig)
 
 
-def page() -> str:
+KEPT = "_Kept from the page as last written: these runs are not in this machine's work folder (not rerun with the current code)._"
+
+
+def has_runs(name: str) -> bool:
+    return any(summary(name, label) for label, _, _ in STUDIES[name].levels)
+
+
+def previous_sections(path: Path) -> dict[str, list[str]]:
+    """The tables of the page as last written, by their '### ' title."""
+    sections: dict[str, list[str]] = {}
+    if path.exists():
+        title = None
+        for line in path.read_text().splitlines():
+            if line.startswith("### "):
+                title = line
+                sections[title] = []
+            if title is not None:
+                sections[title].append(line)
+    return {t: lines[:-1] if lines and not lines[-1] else lines for t, lines in sections.items()}
+
+
+def page(previous: dict[str, list[str]]) -> str:
+    """Every study's table; a study with no run in the work folder (its runs were made on
+    another machine) keeps the table the page had, marked as such."""
     lines = ["## Resolution study (`python3 benchmarks/convergence.py`)", "",
              "Each case at three resolutions with the shipped defaults (one thread per run, two runs at a "
              "time on this 2-core machine). Errors are those of summary.json; the observed order is "
              "log(e1/e2)/log(n2/n1) between successive resolutions (positive: the error falls).", "",
              "![errors against resolution](multiphase_convergence.png)", ""]
+    if not all(has_runs(name) for name in STUDIES):
+        lines += ["_The plot is of the runs that were all on one machine last; the tables below are newer "
+                  "where they say nothing else._", ""]
     for name in STUDIES:
-        lines += table(name) + [""]
+        title = f"### {STUDIES[name].title}"
+        if not has_runs(name) and title in previous:
+            kept = previous[title]
+            if KEPT not in kept:
+                kept = [kept[0], "", KEPT] + kept[1:]
+            lines += kept + [""]
+        else:
+            lines += table(name) + [""]
     return "\n".join(lines)
 
 
@@ -210,8 +243,12 @@ def main() -> None:
                                  -[lv[0] for lv in STUDIES[t[0]].levels].index(t[1])))
         with ThreadPoolExecutor(args.jobs) as pool:
             list(pool.map(lambda t: run(*t), todo))
-    plot(list(STUDIES))
-    (DOCS / "multiphase_convergence.md").write_text(page() + "\n")
+    if all(has_runs(name) for name in STUDIES):
+        plot(list(STUDIES))
+    else:
+        print("the plot needs every study's runs here: left as it was")
+    out = DOCS / "multiphase_convergence.md"
+    out.write_text(page(previous_sections(out)) + "\n")
     print(f"wrote {DOCS / 'multiphase_convergence.md'}")
 
 

@@ -121,9 +121,9 @@ def main() -> None:
               "Hu-Adams runs use the default interface repulsion, 0.05 sigma/R_L (on because the "
               "kernel-scale Ohnesorge number is below 1), and the automatic background pressure "
               "3 rho_l U_ref^2; measurements behind them in [interface.md](interface.md). The "
-              "water drop drifts (its centroid moves by the fraction of R in the table); not understood "
-              "yet: the heavy-weighted surface force, which acts on the liquid side only, does not "
-              "conserve momentum exactly. The seed's plain form (mass continuity, "
+              "centroid drift is the momentum error of the surface force where it is not removed "
+              "(physics.surface_tension.zero_net_force; on by default without walls since December 17: "
+              "the water drop drifted 0.16 R before, 9e-5 R after). The seed's plain form (mass continuity, "
               "(p_a + p_b)/(rho_a rho_b)) fails within a few steps at both ratios.",
               "", "![kinetic energy of the drop at rest](multiphase_drop_at_rest_ke.png)", ""]
     for name in ("rest_io", "rest_wa", "rest_io_seed", "rest_wa_seed"):
