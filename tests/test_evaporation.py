@@ -46,6 +46,7 @@ def test_stefan_mass_is_bookkept_to_round_off(stefan, case_raw):
     assert m["evaporated_fraction"]["value"] == pytest.approx(expected, rel=0.03)
 
 
+@pytest.mark.slow  # a check of the check (-m slow, for the suite's five minutes)
 def test_stefan_probe_tells_the_interface_offset(tmp_path):
     """Liquid particles that hold Y_s on their centres put the interface dx/2 too deep: the probe
     sees it (20 per H: measured 4.9 %, against 1.8 % with the mirrored value)."""
