@@ -226,3 +226,10 @@ def test_impact_probe_takes_diameter_and_speed_from_the_drop_body(tmp_path):
     assert runs[3.0]["drop_diameter"]["value"] == pytest.approx(5.0e-5)
     assert runs[3.0]["weber"]["value"] / runs[2.0]["weber"]["value"] == pytest.approx(2.25, rel=1e-12)
     assert runs[3.0]["reynolds"]["value"] / runs[2.0]["reynolds"]["value"] == pytest.approx(1.5, rel=1e-12)
+
+
+def test_zero_net_force_is_refused_in_axisymmetric_runs_at_check(case_raw):
+    """Not written for ring masses: `sphkit check` names the field instead of running it."""
+    raw = case_raw("drop_at_rest_axisymmetric.yaml", physics__surface_tension__zero_net_force=True)
+    with pytest.raises(Exception, match=r"physics\.surface_tension\.zero_net_force: not written for axisymmetric"):
+        case_from(raw)

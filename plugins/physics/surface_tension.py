@@ -271,6 +271,9 @@ class SurfaceTension(Physics):
         self._zero_net = self.zero_net_force(sim.scene)[0]
 
     def pair_terms(self, scene):
+        if self.config.zero_net_force and scene.axisymmetric:  # here, so that `sphkit check` says it
+            raise ValueError("physics.surface_tension.zero_net_force: not written for axisymmetric runs (ring "
+                             "masses: only the axial net would be a momentum error); leave it unset there")
         wetting = scene.n_wall > 0
         normals = PairTerm("normals", "fluid-any" if wetting else "fluid-fluid",
                            pair=colour_gradient_walls if wetting else colour_gradient, sums=10,
