@@ -228,6 +228,33 @@ def hoop_curvature(a, acc, x, rho, phase, st_valid, st_unit, st_grad, st_kappa, 
     rate_u[a, 1] += sigma * k2 * st_grad[a, 1] / rho[a]
 
 
+@njit(cache=True)
+def remove_net_force(rate_u, m, rho, phase, mobile, st_valid, st_grad, st_kappa, colour, sigma, liquid_only):
+    """Subtract sum_a V_a sigma kappa_a g_a (the net of the force curvature_force added) from the
+    particles that carry it, in proportion to V_a |g_a|: two passes, no allocation."""
+    n, dim = st_grad.shape
+    net = np.zeros(3)
+    total = 0.0
+    for a in range(n):
+        if st_valid[a] and mobile[a] and not (liquid_only and colour[phase[a]] == 0.0):
+            vol = m[a] / rho[a]
+            gg = 0.0
+            for d in range(dim):
+                net[d] += vol * sigma * st_kappa[a] * st_grad[a, d]
+                gg += st_grad[a, d] * st_grad[a, d]
+            total += vol * math.sqrt(gg)
+    if total <= 0.0:
+        return
+    for a in range(n):
+        if st_valid[a] and mobile[a] and not (liquid_only and colour[phase[a]] == 0.0):
+            gg = 0.0
+            for d in range(dim):
+                gg += st_grad[a, d] * st_grad[a, d]
+            share = math.sqrt(gg) / (rho[a] * total)  # V_a |g_a| / (m_a total)
+            for d in range(dim):
+                rate_u[a, d] -= share * net[d]
+
+
 class SurfaceTension(Physics):
     name = "surface_tension"
     stage = "interface"
@@ -300,26 +327,16 @@ class SurfaceTension(Physics):
         return True, "on by default: no walls, every interface is closed, so the net surface force is zero"
 
     def plan_notes(self, scene):
-        on, why = self.zero_net_force(scene)
+        _, why = self.zero_net_force(scene)
         return [f"zero net surface force: {why}"]
 
     def rates(self, sim):
         """Subtract the net surface force (see the module docstring) after the generated loops."""
-        if not self._zero_net:
-            return
-        P = sim.particles
-        on = (P["st_valid"] == 1) & (P["mobile"] == 1)
-        if self.config.weighting == "liquid":
-            on &= self.colour[P["phase"]] > 0
-        if not on.any():
-            return
-        vol = P["m"][on] / P["rho"][on]
-        g = P["st_grad"][on]
-        net = self.sigma * (vol * P["st_kappa"][on]) @ g  # sum of V sigma kappa g, the force per unit depth
-        wgt = vol * np.sqrt(np.einsum("ij,ij->i", g, g))
-        total = wgt.sum()
-        if total > 0.0:
-            P.rate("u")[on] -= np.outer(wgt / (total * P["m"][on]), net)
+        if self._zero_net:
+            P = sim.particles
+            remove_net_force(P.rate("u"), P["m"], P["rho"], P["phase"], P["mobile"], P["st_valid"],
+                             P["st_grad"], P["st_kappa"], self.colour, self.sigma,
+                             self.config.weighting == "liquid")
 
     def pair_args(self, sim):
         return {"colour": self.colour, "heavy": self.config.weighting in ("heavy", "liquid"),
