@@ -23,22 +23,27 @@ def test_square_drop_becomes_a_circle_with_the_laplace_jump(square):
     assert m["centroid_drift"]["error"] < 0.01
 
 
-# the second case checks the check (-m slow, for the suite's five minutes)
-@pytest.mark.parametrize("zero_net, conserved", [(True, True), pytest.param(False, False, marks=pytest.mark.slow)])
-def test_a_drop_without_walls_keeps_the_total_momentum(zero_net, conserved, tmp_path):
-    """Square drop in a periodic box (10 per D, 2 ms): the curvature force is a body force on
+def _momentum_ratio(res) -> float:
+    """|sum m u| / sum |m u| over the fluid at the end of a run."""
+    mu = res.sim.particles["m"][:, None] * res.sim.particles["u"]
+    return float(np.linalg.norm(mu.sum(axis=0)) / np.linalg.norm(mu, axis=1).sum())
+
+
+def test_a_drop_without_walls_keeps_the_total_momentum(square):
+    """The square drop above (periodic box, no walls): the curvature force is a body force on
     both sides of the interface, and its discrete sum over a closed interface is not zero; the
-    net removed, |sum m u| / sum |m u| stays at round-off (measured 5.5e-15). Without the
-    correction the same run gains momentum (measured 2.7e-8; 4.5e-4 at 4 ms; at 20 per D the
-    whole box moves at 1.7 cm/s after 30 ms)."""
+    net removed, |sum m u| / sum |m u| stays at round-off (measured 5.5e-15 at 10 per D, 2 ms).
+    Without the correction a run gains momentum (the slow test below)."""
+    assert _momentum_ratio(square) < 1e-12
+
+
+@pytest.mark.slow  # the check of the check, for the suite's five minutes
+def test_without_the_correction_the_drop_gains_momentum(tmp_path):
+    """10 per D, 2 ms, zero_net_force off: measured 2.7e-8 (4.5e-4 at 4 ms; at 20 per D the whole
+    box moves at 1.7 cm/s after 30 ms)."""
     res = run_case_file("square_drop.yaml", tmp_path, "resolution.nx=20", "time.t_end=2e-3",
-                        "output.snapshots=1", f"physics.surface_tension.zero_net_force={str(zero_net).lower()}")
-    P = res.sim.particles
-    mu = P["m"][:, None] * P["u"]
-    ratio = np.linalg.norm(mu.sum(axis=0)) / np.linalg.norm(mu, axis=1).sum()
-    assert (ratio < 1e-12) == conserved, ratio
-    if not conserved:
-        assert ratio > 1e-9, ratio
+                        "output.snapshots=1", "physics.surface_tension.zero_net_force=false")
+    assert _momentum_ratio(res) > 1e-9
 
 
 def test_drop_at_rest_stays_put(case_raw, tmp_path):
