@@ -42,6 +42,69 @@ def test_readme_plugin_runs_inside_the_generated_loop(tmp_path):
     assert np.allclose(P["u"][:, 1], 0.0, atol=1e-12)
 
 
+GATED_PLUGIN = """
+from numba import njit
+from sphkit.api import Field, PairTerm, Physics, hookimpl
+
+
+@njit(inline="always")
+def kernel_sum(a, b, w, m):
+    return m[b] * w
+
+
+@njit(inline="always")
+def left_half(a, x):
+    return x[a, 0] < 0.5
+
+
+@njit(inline="always")
+def store(a, acc, gated_sum):
+    gated_sum[a] = acc[0] + 1.0  # + 1: a particle the gate skipped still runs its finish
+
+
+class Gated(Physics):
+    name, stage = "gated", "forces"
+
+    @classmethod
+    def needed(cls, scene, config):
+        return "physics.gated" in scene.sections, "requested in the case"
+
+    def fields(self, scene):
+        return [Field("gated_sum", doc="sum_b m_b W_ab over the left half, 0 elsewhere, plus 1")]
+
+    def pair_terms(self, scene):
+        return [PairTerm("gated", "fluid-fluid", pair=kernel_sum, sums=1, finish=store, only=left_half,
+                         writes=("gated_sum",))]
+
+
+@hookimpl
+def sphkit_physics():
+    return [Gated]
+"""
+
+
+def test_only_limits_the_pairs_to_the_selected_particles(tmp_path):
+    """A term with `only`: the particles it selects (x < 0.5) get the brute-force kernel sum, the
+    others none of it, and the finish still runs for every particle."""
+    (tmp_path / "gated_plugin.py").write_text(GATED_PLUGIN)
+    raw = periodic_box(12)
+    raw["plugins"], raw["physics"] = ["gated_plugin.py"], {"gated": {}}
+    raw["time"] = {"t_end": 1e-3}
+    res = run_raw(raw, tmp_path / "out", base_dir=tmp_path)
+    P = res.sim.particles
+    x, h = P["x"], res.sim.h
+    d = x[:, None, :] - x[None, :, :]
+    d -= np.round(d)
+    r = np.linalg.norm(d, axis=2)
+    w, _ = evaluate(r, "cubic_spline", 2, h)
+    np.fill_diagonal(w, 0.0)
+    brute = (w * P["m"][None, :]).sum(axis=1)
+    left = x[:, 0] < 0.5
+    assert 0 < left.sum() < len(left)
+    assert np.allclose(P["gated_sum"][left], brute[left] + 1.0, rtol=1e-9)
+    assert np.array_equal(P["gated_sum"][~left], np.ones((~left).sum()))
+
+
 @pytest.mark.parametrize("no_slip", [False, True])
 def test_wall_label_does_not_change_the_physics(tmp_path, no_slip):
     """A two-phase sessile drop with its walls labelled liquid, then gas: the same particle

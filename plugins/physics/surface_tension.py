@@ -42,6 +42,13 @@ class SurfaceTensionConfig(PluginConfig):
     weighting: str = F("heavy", pattern="^(heavy|symmetric|liquid)$",
                        description="heavy: the force acts on the liquid side; symmetric: plain CSF; liquid: "
                                    "heavy, and none on the particles of the phase without sigma (the gas)")
+    gradient_correction: bool = F(
+        False, description="colour gradient multiplied by the inverse kernel moment M^-1 (exact for linear "
+                           "fields, so the force integrates to sigma kappa across the band)")
+    force_band: str = F("interface", pattern="^(interface|band)$",
+                        description="interface: the force on the particles above normal_threshold only; band: on "
+                                    "every particle with a colour gradient, kappa below the threshold the mean "
+                                    "of the interface neighbours'")
     axis_blend: float = F(2.0, ge=0.0, le=4.0,
                           description="axisymmetric runs: -n_r/r is blended with -dn_r/dr nearer the axis than "
                                       "axis_blend h (0: plain -n_r/r)")
@@ -54,21 +61,29 @@ class SurfaceTensionConfig(PluginConfig):
 
 
 @njit(inline="always")
-def _colour_sums(a, b, f, rx, ry, rz, m, rho, colour, phase, heavy):
-    """V_b (c_b - c_a) grad W and its heavy-phase weighted twin, for fluid b."""
+def _colour_sums(a, b, s, rx, ry, rz, rho, colour, phase, heavy):
+    """V_b (c_b - c_a) grad W and its heavy-phase weighted twin, for fluid b (s = V_b F_ab)."""
     dc = colour[phase[b]] - colour[phase[a]]
     if dc == 0.0:
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-    vb = m[b] / rho[b]
     wgt = 2.0 * rho[a] / (rho[a] + rho[b]) if heavy else 1.0
-    s = vb * dc * f
+    s = s * dc
     return s * rx, s * ry, s * rz, wgt * s * rx, wgt * s * ry, wgt * s * rz
 
 
 @njit(inline="always")
+def _moment(s, rx, ry, rz):
+    """-V_b F_ab r_ab (x) r_ab, the upper triangle xx, xy, xz, yy, yz, zz: the pair's part of the
+    kernel moment M = sum_b V_b (x_b - x_a) (x) grad_a W, the identity for an exact kernel sum."""
+    return -s * rx * rx, -s * rx * ry, -s * rx * rz, -s * ry * ry, -s * ry * rz, -s * rz * rz
+
+
+@njit(inline="always")
 def colour_gradient(a, b, f, rx, ry, rz, m, rho, colour, phase, heavy):
-    n0, n1, n2, g0, g1, g2 = _colour_sums(a, b, f, rx, ry, rz, m, rho, colour, phase, heavy)
-    return n0, n1, n2, g0, g1, g2, 0.0, 0.0, 0.0, 0.0
+    s = m[b] / rho[b] * f
+    n0, n1, n2, g0, g1, g2 = _colour_sums(a, b, s, rx, ry, rz, rho, colour, phase, heavy)
+    m00, m01, m02, m11, m12, m22 = _moment(s, rx, ry, rz)
+    return n0, n1, n2, g0, g1, g2, 0.0, 0.0, 0.0, 0.0, m00, m01, m02, m11, m12, m22
 
 
 @njit(inline="always")
@@ -76,28 +91,71 @@ def colour_gradient_walls(a, b, f, rx, ry, rz, m, rho, colour, phase, mobile, he
                           V_wall, rho_wall):
     """As colour_gradient, plus sum V_w grad W toward the walls (the wall normal)."""
     if mobile[b]:
-        n0, n1, n2, g0, g1, g2 = _colour_sums(a, b, f, rx, ry, rz, m, rho, colour, phase, heavy)
-        return n0, n1, n2, g0, g1, g2, 0.0, 0.0, 0.0, 0.0
+        return colour_gradient(a, b, f, rx, ry, rz, m, rho, colour, phase, heavy)
     ka = phase[a]
     s = rho0[ka] * V_wall[b] / rho_wall[b, ka] * f
-    return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, s * rx, s * ry, s * rz, 1.0
+    m00, m01, m02, m11, m12, m22 = _moment(s, rx, ry, rz)
+    return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, s * rx, s * ry, s * rz, 1.0, m00, m01, m02, m11, m12, m22
 
 
 @njit(inline="always")
-def interface_normal(a, acc, dim, st_unit, st_grad, st_valid, thr, cos_t, sin_t, wetting):
-    """Unit normal where |n| > thr; next to a wall turned to the contact angle."""
-    s = 0.0
-    for d in range(dim):
-        st_grad[a, d] = acc[3 + d]
-        st_unit[a, d] = 0.0
-        s += acc[d] * acc[d]
+def _solve_moment(acc, dim, v0, v1, v2):
+    """M^-1 v with the kernel moment M in acc[10:16]; v unchanged where M is singular (a particle
+    with too few neighbours: its sums are not a gradient to correct)."""
+    m00, m01, m02, m11, m12, m22 = acc[10], acc[11], acc[12], acc[13], acc[14], acc[15]
+    if dim == 1:
+        if m00 <= 0.0:
+            return v0, v1, v2
+        return v0 / m00, v1, v2
+    if dim == 2:
+        det = m00 * m11 - m01 * m01
+        if det <= 1e-6 * (0.5 * (m00 + m11)) ** 2:
+            return v0, v1, v2
+        return (m11 * v0 - m01 * v1) / det, (m00 * v1 - m01 * v0) / det, v2
+    c00 = m11 * m22 - m12 * m12
+    c01 = m02 * m12 - m01 * m22
+    c02 = m01 * m12 - m02 * m11
+    det = m00 * c00 + m01 * c01 + m02 * c02
+    if det <= 1e-6 * ((m00 + m11 + m22) / 3.0) ** 3:
+        return v0, v1, v2
+    c11 = m00 * m22 - m02 * m02
+    c12 = m01 * m02 - m00 * m12
+    c22 = m00 * m11 - m01 * m01
+    return ((c00 * v0 + c01 * v1 + c02 * v2) / det, (c01 * v0 + c11 * v1 + c12 * v2) / det,
+            (c02 * v0 + c12 * v1 + c22 * v2) / det)
+
+
+@njit(inline="always")
+def interface_normal(a, acc, dim, st_unit, st_grad, st_valid, thr, cos_t, sin_t, wetting, corrected):
+    """Unit normal where |n| > thr; next to a wall turned to the contact angle. Corrected: n and g
+    multiplied by M^-1 (a gradient exact for linear fields, so its integral across the band is
+    the colour's jump, 1, instead of the kernel sum's 1.01 on a lattice and more in disorder)."""
+    n0, n1, n2 = acc[0], acc[1], acc[2]
+    g0, g1, g2 = acc[3], acc[4], acc[5]
+    if corrected:
+        n0, n1, n2 = _solve_moment(acc, dim, n0, n1, n2)
+        g0, g1, g2 = _solve_moment(acc, dim, g0, g1, g2)
+    st_grad[a, 0] = g0
+    st_unit[a, 0] = 0.0
+    s = n0 * n0
+    if dim > 1:
+        st_grad[a, 1] = g1
+        st_unit[a, 1] = 0.0
+        s += n1 * n1
+    if dim > 2:
+        st_grad[a, 2] = g2
+        st_unit[a, 2] = 0.0
+        s += n2 * n2
     s = math.sqrt(s)
     st_valid[a] = 0
     if s <= thr:
         return
     st_valid[a] = 1
-    for d in range(dim):
-        st_unit[a, d] = acc[d] / s
+    st_unit[a, 0] = n0 / s
+    if dim > 1:
+        st_unit[a, 1] = n1 / s
+    if dim > 2:
+        st_unit[a, 2] = n2 / s
     if wetting and acc[9] > 0.0:
         sw = 0.0
         for d in range(dim):
@@ -126,6 +184,23 @@ def interface_normal(a, acc, dim, st_unit, st_grad, st_valid, thr, cos_t, sin_t,
 
 
 @njit(inline="always")
+def on_interface(a, st_valid):
+    """The particles whose curvature is computed (only they visit their neighbours for it)."""
+    return st_valid[a] != 0
+
+
+@njit(inline="always")
+def below_threshold_with_gradient(a, dim, st_valid, st_grad):
+    """The band particles that take their curvature from their interface neighbours."""
+    if st_valid[a]:
+        return False
+    for d in range(dim):
+        if st_grad[a, d] != 0.0:
+            return True
+    return False
+
+
+@njit(inline="always")
 def divergence_sums(a, b, f, rx, ry, rz, dim, m, rho, st_unit, st_valid):
     """G = sum V_b (n_b - n_a) (x) grad W and M = -sum V_b r_ab (x) grad W over interface pairs
     (row-major 3 x 3 each)."""
@@ -145,11 +220,11 @@ def divergence_sums(a, b, f, rx, ry, rz, dim, m, rho, st_unit, st_valid):
 
 
 @njit(inline="always")
-def curvature_force(a, acc, dim, rho, phase, st_valid, st_grad, st_kappa, rate_u, sigma, colour, liquid_only):
+def curvature(a, acc, dim, st_valid, st_kappa):
     """kappa = -div(n^) = -trace(G M^-1), the first-order-corrected divergence: exact for a
     linear field whatever the neighbourhood, which matters in the thin band of interface
     particles where the plain or scalar-normalised divergence overestimates the curvature
-    (measured by up to 40 %). Adds sigma kappa grad_w / rho to the acceleration."""
+    (measured by up to 40 %)."""
     st_kappa[a] = 0.0
     if not st_valid[a]:
         return
@@ -186,12 +261,7 @@ def curvature_force(a, acc, dim, rho, phase, st_valid, st_grad, st_kappa, rate_u
         div = (acc[0] * v00 + acc[1] * v10 + acc[2] * v20
                + acc[3] * v01 + acc[4] * v11 + acc[5] * v21
                + acc[6] * v02 + acc[7] * v12 + acc[8] * v22)
-    kap = -div
-    st_kappa[a] = kap
-    if liquid_only and colour[phase[a]] == 0.0:
-        return
-    for d in range(dim):
-        rate_u[a, d] += sigma * kap * st_grad[a, d] / rho[a]
+    st_kappa[a] = -div
 
 
 @njit(inline="always")
@@ -205,11 +275,10 @@ def radial_normal_gradient(a, b, f, rx, m, rho, st_unit, st_valid):
 
 
 @njit(inline="always")
-def hoop_curvature(a, acc, x, rho, phase, st_valid, st_unit, st_grad, st_kappa, rate_u, sigma, r_axis,
-                   colour, liquid_only):
+def hoop_curvature(a, acc, x, st_valid, st_unit, st_kappa, r_axis):
     """Axisymmetric runs: the second principal curvature, from the azimuthal direction,
     kappa_2 = -n_r / r (n the unit normal into the liquid: a sphere has n_r / r = -1/R, so
-    kappa = 1/R + 1/R); adds sigma kappa_2 grad_w / rho to the acceleration. Nearer the axis
+    kappa = 1/R + 1/R), added to the curvature. Nearer the axis
     than r_axis it is blended, in proportion r / r_axis, with its limit on the axis,
     -dn_r/dr (L'Hopital): on the first column of particles 1/r turns a few per cent of noise
     in n_r into tens of per cent of kappa_2 (measured: liquid squeezed out along the axis at
@@ -222,21 +291,55 @@ def hoop_curvature(a, acc, x, rho, phase, st_valid, st_unit, st_grad, st_kappa, 
         s = r / r_axis
         k2 = s * k2 - (1.0 - s) * acc[0] / acc[1]
     st_kappa[a] += k2
-    if liquid_only and colour[phase[a]] == 0.0:
+
+
+@njit(inline="always")
+def _add_force(a, kap, dim, rho, phase, st_grad, rate_u, sigma, colour, liquid_only):
+    """sigma kappa g / rho into the acceleration (not on the phase without sigma if liquid_only)."""
+    if kap == 0.0 or (liquid_only and colour[phase[a]] == 0.0):
         return
-    rate_u[a, 0] += sigma * k2 * st_grad[a, 0] / rho[a]
-    rate_u[a, 1] += sigma * k2 * st_grad[a, 1] / rho[a]
+    for d in range(dim):
+        rate_u[a, d] += sigma * kap * st_grad[a, d] / rho[a]
+
+
+@njit(inline="always")
+def force_on_interface(a, dim, rho, phase, st_grad, st_kappa, rate_u, sigma, colour, liquid_only):
+    """The force on the interface particles only (|n| h > normal_threshold; kappa is 0 elsewhere)."""
+    _add_force(a, st_kappa[a], dim, rho, phase, st_grad, rate_u, sigma, colour, liquid_only)
+
+
+@njit(inline="always")
+def band_curvature_sums(a, b, w, m, rho, st_valid, st_grad, st_kappa):
+    """sum V_b W kappa_b and sum V_b W over the interface neighbours b of a particle a that has a
+    colour gradient but is below the threshold (its own kappa, from a noisy normal, is not used)."""
+    if st_valid[a] or not st_valid[b]:
+        return 0.0, 0.0
+    s = m[b] / rho[b] * w
+    return s * st_kappa[b], s
+
+
+@njit(inline="always")
+def force_on_band(a, acc, dim, rho, phase, st_valid, st_grad, st_kappa, rate_u, sigma, colour, liquid_only):
+    """The force on every particle with a colour gradient: an interface particle with its own kappa,
+    one below the threshold with the Shepard mean of its interface neighbours' (so the force's
+    integral across the band is sigma kappa times the gradient's, whichever particles carry it)."""
+    if not st_valid[a]:
+        gg = 0.0
+        for d in range(dim):
+            gg += st_grad[a, d] * st_grad[a, d]
+        st_kappa[a] = acc[0] / acc[1] if (acc[1] > 0.0 and gg > 0.0) else 0.0
+    _add_force(a, st_kappa[a], dim, rho, phase, st_grad, rate_u, sigma, colour, liquid_only)
 
 
 @njit(cache=True)
-def remove_net_force(rate_u, m, rho, phase, mobile, st_valid, st_grad, st_kappa, colour, sigma, liquid_only):
-    """Subtract sum_a V_a sigma kappa_a g_a (the net of the force curvature_force added) from the
-    particles that carry it, in proportion to V_a |g_a|: two passes, no allocation."""
+def remove_net_force(rate_u, m, rho, phase, mobile, st_grad, st_kappa, colour, sigma, liquid_only):
+    """Subtract sum_a V_a sigma kappa_a g_a (the net of the surface force) from the particles that
+    carry it (kappa != 0), in proportion to V_a |g_a|: two passes, no allocation."""
     n, dim = st_grad.shape
     net = np.zeros(3)
     total = 0.0
     for a in range(n):
-        if st_valid[a] and mobile[a] and not (liquid_only and colour[phase[a]] == 0.0):
+        if st_kappa[a] != 0.0 and mobile[a] and not (liquid_only and colour[phase[a]] == 0.0):
             vol = m[a] / rho[a]
             gg = 0.0
             for d in range(dim):
@@ -246,7 +349,7 @@ def remove_net_force(rate_u, m, rho, phase, mobile, st_valid, st_grad, st_kappa,
     if total <= 0.0:
         return
     for a in range(n):
-        if st_valid[a] and mobile[a] and not (liquid_only and colour[phase[a]] == 0.0):
+        if st_kappa[a] != 0.0 and mobile[a] and not (liquid_only and colour[phase[a]] == 0.0):
             gg = 0.0
             for d in range(dim):
                 gg += st_grad[a, d] * st_grad[a, d]
@@ -303,17 +406,22 @@ class SurfaceTension(Physics):
                              "masses: only the axial net would be a momentum error); leave it unset there")
         wetting = scene.n_wall > 0
         normals = PairTerm("normals", "fluid-any" if wetting else "fluid-fluid",
-                           pair=colour_gradient_walls if wetting else colour_gradient, sums=10,
+                           pair=colour_gradient_walls if wetting else colour_gradient, sums=16,
                            finish=interface_normal, writes=("st_unit", "st_grad", "st_valid"),
-                           args=("colour", "heavy", "thr", "cos_t", "sin_t", "wetting"))
-        curvature = PairTerm("curvature", "fluid-fluid", pair=divergence_sums, sums=18,
-                             finish=curvature_force, writes=("st_kappa", "rate:u"),
-                             args=("sigma", "colour", "liquid_only"))
-        terms = [normals, curvature]
+                           args=("colour", "heavy", "thr", "cos_t", "sin_t", "wetting", "corrected"))
+        terms = [normals, PairTerm("curvature", "fluid-fluid", pair=divergence_sums, sums=18, finish=curvature,
+                                   only=on_interface, writes=("st_kappa",))]
         if scene.axisymmetric and self.config.hoop_curvature:
             terms.append(PairTerm("hoop_curvature", "fluid-fluid", pair=radial_normal_gradient, sums=2,
-                                  finish=hoop_curvature, writes=("st_kappa", "rate:u"),
-                                  args=("sigma", "r_axis", "colour", "liquid_only")))
+                                  finish=hoop_curvature, only=on_interface, writes=("st_kappa",),
+                                  args=("r_axis",)))
+        force_args = ("sigma", "colour", "liquid_only")
+        if self.config.force_band == "band":
+            terms.append(PairTerm("surface_force", "fluid-fluid", pair=band_curvature_sums, sums=2,
+                                  only=below_threshold_with_gradient, finish=force_on_band, writes=("st_kappa", "rate:u"), args=force_args))
+        else:
+            terms.append(PairTerm("surface_force", "fluid", finish=force_on_interface, writes=("rate:u",),
+                                  args=force_args))
         return terms
 
     def zero_net_force(self, scene) -> tuple[bool, str]:
@@ -334,7 +442,7 @@ class SurfaceTension(Physics):
         """Subtract the net surface force (see the module docstring) after the generated loops."""
         if self._zero_net:
             P = sim.particles
-            remove_net_force(P.rate("u"), P["m"], P["rho"], P["phase"], P["mobile"], P["st_valid"],
+            remove_net_force(P.rate("u"), P["m"], P["rho"], P["phase"], P["mobile"],
                              P["st_grad"], P["st_kappa"], self.colour, self.sigma,
                              self.config.weighting == "liquid")
 
@@ -343,6 +451,7 @@ class SurfaceTension(Physics):
                 "liquid_only": self.config.weighting == "liquid",
                 "thr": self.config.normal_threshold / sim.h, "cos_t": self.cos_t, "sin_t": self.sin_t,
                 "wetting": self.config.contact_angle is not None, "sigma": self.sigma,
+                "corrected": self.config.gradient_correction,
                 "r_axis": self.config.axis_blend * sim.h}
 
     def dt_limit(self, sim):

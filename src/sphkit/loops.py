@@ -45,6 +45,7 @@ class TermUse:
     bound: BoundTerm
     pair_sources: list[Source]
     finish_sources: list[Source]
+    only_sources: list[Source]
     reads: set[str]
     writes: set[str]       # fields assigned (by finish)
     adds: set[str]         # "rate:<field>" added to (commutative: no ordering between adders)
@@ -55,7 +56,11 @@ def resolve(bound: BoundTerm, ns: Namespace, field_width) -> TermUse:
     t = bound.term
     ps = [ns.resolve(bound, name, False) for name in t.pair_params()]
     fs = [ns.resolve(bound, name, True) for name in t.finish_params()]
-    reads = {s.name for s in ps + fs if s.kind in ("field", "phase")}
+    os_ = [ns.resolve(bound, name, True) for name in t.only_params()]
+    if any(s.kind in ("acc", "rate") for s in os_):
+        raise ValueError(f"physics.{bound.plugin}: pair term {t.name!r}: its `only` reads particle fields, "
+                         "constants and args, not acc or a rate")
+    reads = {s.name for s in ps + fs + os_ if s.kind in ("field", "phase")}
     if t.pair is not None:  # the loop itself reads positions, phases and mobility
         reads |= {"x", "mobile", "phase"}
     writes, adds = set(), set()
@@ -79,7 +84,7 @@ def resolve(bound: BoundTerm, ns: Namespace, field_width) -> TermUse:
                              f"but {name!r} is not an integrated field of this run")
         adds.add(target)
         widths.append((name, field_width(name)))
-    return TermUse(bound, ps, fs, reads, writes, adds, widths)
+    return TermUse(bound, ps, fs, os_, reads, writes, adds, widths)
 
 
 def layer(uses: list[TermUse]) -> list[list[TermUse]]:
@@ -125,7 +130,7 @@ def generate(uses: list[TermUse], dim: int, kernel: int, periodic: tuple[bool, .
 
     args: dict[str, Source] = {}
     for u in uses:
-        for s in u.pair_sources + u.finish_sources:
+        for s in u.pair_sources + u.finish_sources + u.only_sources:
             if s.kind in ("field", "rate", "phase", "arg"):
                 args.setdefault(s.arg, s)
         for name, _ in u.widths:
@@ -160,6 +165,9 @@ def generate(uses: list[TermUse], dim: int, kernel: int, periodic: tuple[bool, .
         names = acc_names(j, u, u.bound.term.side)
         used = _used_components(u, dim)
         out = [f"{indent}# {u.bound.label} ({u.bound.term.relation})"]
+        if u.bound.term.only is not None:
+            out.append(f"{indent}if G{j}:")
+            indent += "    "
         if len(names) == 1:
             out.append(f"{indent}{names[0]} += {fn}({exprs})")
         else:
@@ -179,8 +187,18 @@ def generate(uses: list[TermUse], dim: int, kernel: int, periodic: tuple[bool, .
             if u.bound.term.neighbours is not None:
                 by_kind.setdefault(u.bound.term.neighbours, []).append((j, u))
         if by_kind:
-            i2, i3 = indent + "    ", indent + "        "
-            out.append(f"{indent}for k in range(offsets[a], offsets[a + 1]):")
+            paired = [(j, u) for j, u in side_uses if u.bound.term.neighbours is not None]
+            for j, u in paired:
+                if u.bound.term.only is not None:
+                    exprs = ", ".join(_expr(s, dim, "") for s in u.only_sources)
+                    out.append(f"{indent}G{j} = {alias(u.bound.term.only)}({exprs})")
+            if all(u.bound.term.only is not None for _, u in paired):  # none selected: no neighbour loop
+                out.append(f"{indent}if {' or '.join(f'G{j}' for j, _ in paired)}:")
+                li = indent + "    "
+            else:
+                li = indent
+            i2, i3 = li + "    ", li + "        "
+            out.append(f"{li}for k in range(offsets[a], offsets[a + 1]):")
             out.append(f"{i2}b = idx[k]")
             comps = ["rx", "ry", "rz"]
             for d in range(3):

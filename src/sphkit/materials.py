@@ -307,7 +307,8 @@ def resolve_materials(section: MaterialsSection, backends: dict[str, tuple[Backe
         where = f"materials.{phase}"
         backend = _backend(backends, choice.backend, f"{where}.backend")
         fallback = _backend(backends, choice.fallback, f"{where}.fallback")
-        fluid = find_fluid(choice, backend, backends, section.T_ref, section.p_ref, where)
+        fluid = find_fluid(choice, backend, backends, section.T_ref, section.p_ref, where,
+                           used=(choice.backend, choice.fallback))
         if not backend.has(fluid):
             having = [n for n, (b, _) in backends.items() if b.available()[0] and b.has(fluid)]
             raise MaterialError(f"{where}.backend: {choice.backend} has no fluid {fluid.name!r}; "
@@ -321,11 +322,14 @@ def resolve_materials(section: MaterialsSection, backends: dict[str, tuple[Backe
 
 
 def find_fluid(choice: MaterialChoice, backend: Backend, backends: dict[str, tuple[Backend, str]],
-               T_ref: float, p_ref: float, where: str) -> FluidFile:
-    """The fluid a phase names: its data file, or one the chosen backend knows by name."""
+               T_ref: float, p_ref: float, where: str, used: tuple[str, ...] | None = None) -> FluidFile:
+    """The fluid a phase names: its data file, or one the chosen backend knows by name. `used`:
+    the backends the phase reads (its names are filled in for those only, so a case on the
+    paper's tables never imports CoolProp or Cantera: 3 s of every start)."""
     known = data_file_name(choice.fluid)
     if known is not None:
-        fluid = _named_in_backends(fluids()[known], backends)
+        chosen = backends if used is None else {n: backends[n] for n in used if n in backends}
+        fluid = _named_in_backends(fluids()[known], chosen)
         if choice.state is not None and choice.state != fluid.state:
             raise MaterialError(f"{where}.state: materials/{known}.yaml describes {known} as a "
                                 f"{fluid.state}; its constants hold for that state only")

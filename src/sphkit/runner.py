@@ -15,7 +15,6 @@ from . import checkpoint
 from .case import case_json
 from .guards import Guards
 from .output.hdf5 import ResultFile, versions
-from .output.pictures import series_plot, snapshot
 from .output.xdmf import write_xdmf
 from .plan import Plan
 from .simulation import Simulation
@@ -202,6 +201,7 @@ def _run(plan: Plan, out: Path, quiet: bool, state: dict | None = None, callback
 
     def picture(tag: str) -> None:
         pics.mkdir(exist_ok=True)
+        from .output.pictures import snapshot  # matplotlib: 1.3 s of a start, only when drawing
         snapshot(pics / f"{tag}.png", sim.particles, sim.phases.names, sim.t, oc.color_by,
                  sim.dx, title=case.name, axisymmetric=case.axisymmetric)
 
@@ -263,6 +263,7 @@ def _run(plan: Plan, out: Path, quiet: bool, state: dict | None = None, callback
             result.write_series(phys.name, data)
             if oc.pictures:
                 pics.mkdir(exist_ok=True)
+                from .output.pictures import series_plot
                 series_plot(pics / f"series_{phys.name}.png", phys.name, data)
     first = step_times[0] if step_times else 0.0
     rest = step_times[1:]

@@ -31,6 +31,12 @@ of the relation's side after its pairs (also with no pair function: a per-partic
 may write the fields listed in ``writes`` at index a, and add to a rate array, which it takes
 as ``rate_<field>``.
 
+``only(a, ...) -> bool`` (same names as a finish, without ``acc``) limits the pairs to the
+particles a where it is true: elsewhere the pair function is not called and the sums stay 0
+(the finish still runs). Where every pair term of a pass has one, particles that none of them
+selects skip the neighbour loop altogether (the curvature of a thin interface band: 163 s of a
+540 s square-drop run before, when every particle visited its neighbours to add zeros).
+
 Relations (a is the particle whose sums are gathered; pairs beyond the kernel support are
 never visited):
 
@@ -78,6 +84,7 @@ class PairTerm:
     into: tuple[str, ...] = ()
     sums: int = 0
     finish: Callable | None = None
+    only: Callable | None = None
     writes: tuple[str, ...] = ()
     args: tuple[str, ...] = ()
     hook: Literal["prepare", "rates", "after_step"] = "rates"
@@ -101,7 +108,10 @@ class PairTerm:
         for target in self.into:
             if not target.startswith("rate:"):
                 raise ValueError(f"{where}: into target {target!r} must be 'rate:<field>' (rates only add)")
-        for fn in (self.pair, self.finish):
+        if self.only is not None and self.pair is None:
+            raise ValueError(f"{where}: `only` selects the particles whose pairs are visited; a per-particle "
+                             "term has no pairs (test in its finish instead)")
+        for fn in (self.pair, self.finish, self.only):
             if fn is not None:
                 _python_function(fn, where)
 
@@ -118,6 +128,9 @@ class PairTerm:
 
     def finish_params(self) -> list[str]:
         return parameters(self.finish) if self.finish is not None else []
+
+    def only_params(self) -> list[str]:
+        return parameters(self.only) if self.only is not None else []
 
 
 def _python_function(fn, where: str):
