@@ -4,6 +4,8 @@ summary.json, the observed order between successive resolutions, and a plot.
     python3 benchmarks/convergence.py              # runs everything (about 45 minutes on 2 cores)
     python3 benchmarks/convergence.py --reuse      # only rebuild the tables from finished runs
     python3 benchmarks/convergence.py --only square sessile90
+    python3 benchmarks/convergence.py --only square --variant band --set physics.surface_tension.force_band=band
+                                                  # a setting tried: its runs and tables under work/
 
 Writes docs/multiphase_convergence.md (embedded in docs/multiphase.md by benchmarks/multiphase.py)
 and docs/multiphase_convergence.png. Runs go two at a time, one thread each.
@@ -28,6 +30,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
 WORK = ROOT / "benchmarks" / "work" / "convergence"
+#: overrides of a variant (--set), added to every run of every study
+VARIANT_SETS: list[str] = []
 IO = ["--set", "materials.pair=iso-octane/air"]
 WATER = ["--set", "materials.pair=water/air"]
 
@@ -59,16 +63,16 @@ STUDIES: dict[str, Study] = {
                     tuple(IO) + ("--set", "time.t_end=2.14e-2")),
     "rest_io": Study("drop_in_gas_rest.yaml", "iso-octane drop at rest (D = 50 um, uniform initial pressure, 10 t_c)",
                      nx_levels((20, 30, 40), 0.5), ("pressure_jump", "pressure_jump_end", "radius_error", "shape_deviation",
-                                                    "spurious_speed_drop", "spurious_speed", "drop_speed",
+                                                    "spurious_speed_drop", "spurious_speed_drop_rms", "spurious_speed", "drop_speed",
                                                     "escaped_particles", "centroid_drift")),
     "rest_water": Study("drop_in_gas_rest.yaml", "water drop at rest (D = 50 um, uniform initial pressure, 10 t_c)",
                         nx_levels((20, 30, 40), 0.5), ("pressure_jump", "pressure_jump_end", "radius_error", "shape_deviation",
-                                                       "spurious_speed_drop", "spurious_speed", "drop_speed",
+                                                       "spurious_speed_drop", "spurious_speed_drop_rms", "spurious_speed", "drop_speed",
                                                        "escaped_particles", "centroid_drift"),
                         tuple(WATER) + ("--set", "time.t_end=2.0e-4")),
     "square": Study("square_drop.yaml", "viscous square drop relaxing to a circle (30 ms = 20 mu R / sigma; jump: mean over 15-30 ms)",
                     tuple((f"nx{n}", n * 0.5643, ("--set", f"resolution.nx={n}")) for n in (36, 54, 71)),
-                    ("pressure_jump", "pressure_jump_end", "radius_error", "shape_deviation", "spurious_speed_drop", "spurious_speed",
+                    ("pressure_jump", "pressure_jump_end", "radius_error", "shape_deviation", "spurious_speed_drop", "spurious_speed_drop_rms", "spurious_speed",
                      "drop_speed", "escaped_particles", "centroid_drift")),
     **{f"sessile{a}": Study("sessile_drop.yaml", f"sessile drop at {a} deg (6 ms)",
                             dx_levels((6.25e-5, 5.0e-5, 4.0e-5), 5.0e-4), ("contact_angle_deg",),
@@ -93,7 +97,7 @@ def run(study: str, level: str, overrides: tuple[str, ...]) -> None:
     s = STUDIES[study]
     cmd = [sys.executable, "-m", "sphkit.cli", "run", str(ROOT / "cases" / s.case), "--out",
            str(run_dir(study, level)), "--overwrite", "--quiet", *s.extra, *overrides,
-           "--set", "output.pictures=1"]
+           "--set", "output.pictures=1", *(a for kv in VARIANT_SETS for a in ("--set", kv))]
     env = dict(os.environ, SPHKIT_THREADS="1")
     print(" ".join(cmd[3:]), flush=True)
     subprocess.run(cmd, check=False, env=env, stdout=subprocess.DEVNULL)
@@ -233,7 +237,16 @@ def main() -> None:
     p.add_argument("--reuse", action="store_true", help="only rebuild the page from finished runs")
     p.add_argument("--only", nargs="+", choices=sorted(STUDIES), help="run only these studies")
     p.add_argument("--jobs", type=int, default=2)
+    p.add_argument("--variant", help="name of a setting tried: runs in work/convergence/variants/NAME, "
+                                     "tables in NAME.md there, docs untouched")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="the variant's overrides")
     args = p.parse_args()
+    global WORK
+    if args.set and not args.variant:
+        p.error("--set needs --variant NAME (the shipped defaults' study is the one in docs/)")
+    if args.variant:
+        WORK = WORK / "variants" / args.variant
+        VARIANT_SETS.extend(args.set)
     WORK.mkdir(parents=True, exist_ok=True)
     if not args.reuse:
         todo = [(name, label, ov) for name in (args.only or STUDIES)
@@ -243,6 +256,12 @@ def main() -> None:
                                  -[lv[0] for lv in STUDIES[t[0]].levels].index(t[1])))
         with ThreadPoolExecutor(args.jobs) as pool:
             list(pool.map(lambda t: run(*t), todo))
+    if args.variant:
+        out = WORK / f"{args.variant}.md"
+        out.write_text(f"# variant {args.variant}: {' '.join(args.set)}\n\n"
+                       + "\n\n".join("\n".join(table(n)) for n in (args.only or STUDIES) if has_runs(n)) + "\n")
+        print(f"wrote {out}")
+        return
     if all(has_runs(name) for name in STUDIES):
         plot(list(STUDIES))
     else:

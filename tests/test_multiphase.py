@@ -169,6 +169,50 @@ def test_curvature_of_a_lattice_drop_in_2d_and_3d(dim):
     assert np.mean(kappa) == pytest.approx((dim - 1) / R, rel=0.10)
 
 
+def lattice_circle(n_per_R: int, **surface_tension):
+    """A water circle of radius R = 0.1 mm cut from a periodic lattice in air, after one evaluation."""
+    from sphkit.simulation import Simulation
+
+    R = 1e-4
+    dx = R / n_per_R
+    L = R + 6 * dx
+    box = {"lo": [-L, -L], "hi": [L, L]}
+    raw = {"name": "lattice_circle", "dimension": 2, "domain": {**box, "periodic": [True, True]},
+           "resolution": {"dx": dx, "h_over_dx": 1.3, "kernel": "cubic_spline"},
+           "materials": {"pair": "water/air"}, "phases": {"liquid": {"mu": 0.2}, "gas": {}},
+           "bodies": [{"shape": "box", **box, "phase": "gas"},
+                      {"shape": "circle", "center": [0.0, 0.0], "radius": R, "phase": "liquid"}],
+           "physics": {"surface_tension": surface_tension},
+           "time": {"t_end": 1e-6}, "output": {"snapshots": 1, "pictures": 0}}
+    sim = Simulation(case_from(raw))
+    sim.setup()
+    sim.evaluate()
+    return sim
+
+
+def radial_gradient_integral(sim) -> float:
+    """The force-carrying colour gradient integrated along the radius, sum V g.(-r^)/(2 pi r):
+    the colour's jump, 1, for an exact gradient (the force integrates to sigma kappa times it)."""
+    P = sim.particles
+    r = np.linalg.norm(P["x"], axis=1)
+    g_r = (P["st_grad"] * P["x"]).sum(axis=1) / r
+    return float(-(P["m"] / P["rho"] * g_r / (2 * math.pi * r)).sum())
+
+
+def test_corrected_colour_gradient_integrates_to_the_jump_at_first_order():
+    """Across a lattice circle's interface the corrected gradient (M^-1 times the kernel sum)
+    integrates to 1 + O(dx/R): measured 1.0293 / 1.0149 at 10 / 20 particles per radius (the
+    rest is the heavy-phase weighting, which puts the force on the liquid side, inside the
+    circle). Without the correction it tends to the lattice kernel sum 1.0105 instead of 1
+    (measured 1.0402 / 1.0256): the difference is that constant at both resolutions."""
+    corrected = [radial_gradient_integral(lattice_circle(n, gradient_correction=True)) for n in (10, 20)]
+    plain = [radial_gradient_integral(lattice_circle(n, gradient_correction=False)) for n in (10, 20)]
+    assert 0.4 < (corrected[1] - 1) / (corrected[0] - 1) < 0.6        # first order toward 1
+    assert abs(corrected[1] - 1) < 0.02
+    for c, p in zip(corrected, plain):
+        assert p - c == pytest.approx(0.0105, abs=0.002)                # the kernel sum, not resolution
+
+
 def test_impact_spreading_probe_on_a_lattice_film():
     """The spreading probe reads the width of a liquid film on the wall and its apex height:
     a film 3 D wide and D/4 thick, built on a lattice, gives beta = 3 and height 0.25."""

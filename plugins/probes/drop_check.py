@@ -11,9 +11,14 @@ the case gives `radius`; sigma and mu of the drop's phase):
                      a low-viscosity drop breathes slowly and the value at one instant swings
                      by +-15 % (water drop at rest, 20 per diameter); `pressure_jump_end` is
                      the value at the end
-  spurious_speed     max |u| of the fluid at the end, in units of sigma/mu (reference 0)
-  spurious_speed_drop  max |u - u_drop| over the drop's own particles, in the drop's frame (the
-                     gas's speeds excluded)
+  spurious_speed     the largest |u| of the fluid, in units of sigma/mu (reference 0), sampled with
+                     the jump and averaged over the run's second half: at one instant it is one
+                     particle's speed, and two runs that differ by round-off read 0.0058 and
+                     0.024 (square drop, 20 per D, 30 ms; docs/interface.md)
+  spurious_speed_drop  the same of max |u - u_drop| over the drop's own particles, in the drop's
+                     frame (the gas's speeds excluded)
+  spurious_speed_drop_rms  the same of the rms of |u - u_drop| over the drop's particles
+  spurious_speed_end   max |u| of the fluid at the end (one instant)
   drop_speed         |u_drop|, the drop's centre-of-mass speed, in units of sigma/mu (reference 0:
                      a drop at rest that moves as a whole shows a momentum error, not a current)
   escaped_particles  drop particles farther than R + 3 dx from x_c (reference 0)
@@ -88,6 +93,7 @@ class DropCheck(Physics):
         self.x0 = self._centroid(sim)
         self.t, self.e, self.v = [], [], []
         self.jumps: list[tuple[float, float]] = []
+        self.speeds: list[tuple[float, float, float, float]] = []  # t, max fluid, max and rms drop frame
         self.steps = 0
         self.after_step(sim)
 
@@ -108,7 +114,22 @@ class DropCheck(Physics):
         self.v.append(v)
         if self.steps % self.config.jump_every == 0:
             self.jumps.append((sim.t, self._jump(sim)[0]))
+            self.speeds.append((sim.t, v, *self._drop_frame_speeds(sim)))
         self.steps += 1
+
+    def _drop_frame_speeds(self, sim) -> tuple[float, float]:
+        """(max, rms) of |u - u_drop| over the drop's particles (u_drop: its mass-weighted velocity;
+        axisymmetric: its axial part only, a ring's u_r is no translation)."""
+        P = sim.particles
+        drop = self._drop(sim)
+        if not drop.any():
+            return float("nan"), float("nan")
+        m = P["m"][drop]
+        u_drop = (m[:, None] * P["u"][drop]).sum(axis=0) / m.sum()
+        if self.axi:
+            u_drop[0] = 0.0
+        rel = np.linalg.norm(P["u"][drop] - u_drop, axis=1)
+        return float(rel.max()), float(np.sqrt(np.mean(rel ** 2)))
 
     def _jump(self, sim, R: float | None = None) -> tuple[float, float]:
         """(mean p inside R/2 minus mean p of the gas beyond R + 3h, the reference jump)."""
@@ -138,14 +159,15 @@ class DropCheck(Physics):
         jump_end, jump_ref = self._jump(sim, R)
         tj, pj = np.array(self.jumps + [(sim.t, jump_end)]).T
         jump = float(np.nanmean(pj[tj >= 0.5 * sim.t]))
-        speed = float(np.linalg.norm(P["u"][P["mobile"] == 1], axis=1).max())  # not mirror particles
+        speed_end = float(np.linalg.norm(P["u"][P["mobile"] == 1], axis=1).max())  # not mirror particles
+        ts, *samples = np.array(self.speeds + [(sim.t, speed_end, *self._drop_frame_speeds(sim))]).T
+        second = ts >= 0.5 * sim.t
+        speed, speed_drop, rms_drop = (float(np.nanmean(v[second])) for v in samples)
         m_drop = P["m"][drop]
         u_drop = (m_drop[:, None] * P["u"][drop]).sum(axis=0) / m_drop.sum()  # the drop's own velocity
         if self.axi:
             u_drop[0] = 0.0  # a ring's u_r is no translation
-        speed_drop = float(np.linalg.norm(P["u"][drop] - u_drop, axis=1).max())
         scale = mu / sigma if sigma > 0 and mu > 0 else float("nan")
-        spurious, spurious_drop = speed * scale, speed_drop * scale
         drop_speed = float(np.linalg.norm(u_drop)) * scale
         escaped = int(np.sum(drop & (d > R + 3 * sim.dx)))
         drift = float(np.linalg.norm(xc - self.x0) / R)
@@ -153,10 +175,9 @@ class DropCheck(Physics):
             "radius_error": {"value": radius, "reference": R, "error": abs(radius - R) / R,
                              "tolerance": c.radius_tolerance},
             "shape_deviation": {"value": shape, "reference": 0.0, "error": shape, "tolerance": c.radius_tolerance},
-            "spurious_speed": {"value": spurious, "reference": 0.0, "error": spurious,
-                               "tolerance": c.spurious_tolerance},
-            "spurious_speed_drop": {"value": spurious_drop, "reference": 0.0, "error": spurious_drop,
-                                    "tolerance": c.spurious_tolerance},
+            **{name: {"value": v * scale, "reference": 0.0, "error": v * scale, "tolerance": c.spurious_tolerance}
+               for name, v in (("spurious_speed", speed), ("spurious_speed_drop", speed_drop),
+                               ("spurious_speed_drop_rms", rms_drop), ("spurious_speed_end", speed_end))},
             "drop_speed": {"value": drop_speed, "reference": 0.0, "error": drop_speed,
                            "tolerance": c.spurious_tolerance},
             "escaped_particles": {"value": escaped, "reference": 0, "error": escaped, "tolerance": 0},
