@@ -138,7 +138,8 @@ def test_drop_at_rest_finds_the_laplace_jump_of_a_sphere(tmp_path):
     """The coarse resolution (10 per D, 3 capillary times, from a uniform pressure): the jump
     (mean over the second half) against 2 sigma / R within 5 % (measured 1.5 %; at 10 t_c it
     reads 6.6 %, docs/axisymmetric.md), no particle across the axis or out of the drop, the
-    spurious speed below 1e-2 sigma/mu (measured 5.2e-3; the 1e-3 goal is not met here).
+    spurious speed in the drop (its largest, averaged over the second half) below 1e-2 sigma/mu
+    (measured 5.8e-3; the 1e-3 goal is not met here).
     Without the azimuthal curvature the same tolerance fails (the slow test below)."""
     res = _rest(tmp_path, "hoop")
     m, s = res.metrics, res.summary

@@ -44,7 +44,8 @@ class SurfaceTensionConfig(PluginConfig):
                                    "heavy, and none on the particles of the phase without sigma (the gas)")
     gradient_correction: bool = F(
         False, description="colour gradient multiplied by the inverse kernel moment M^-1 (exact for linear "
-                           "fields, so the force integrates to sigma kappa across the band)")
+                           "fields: removes the kernel sum's 1 % from the gradient's integral; with force_band "
+                           "band the square drop's jump reads +2 to +3 % at 20-40 per D, docs/interface.md)")
     force_band: str = F("interface", pattern="^(interface|band)$",
                         description="interface: the force on the particles above normal_threshold only; band: on "
                                     "every particle with a colour gradient, kappa below the threshold the mean "
@@ -418,7 +419,8 @@ class SurfaceTension(Physics):
         force_args = ("sigma", "colour", "liquid_only")
         if self.config.force_band == "band":
             terms.append(PairTerm("surface_force", "fluid-fluid", pair=band_curvature_sums, sums=2,
-                                  only=below_threshold_with_gradient, finish=force_on_band, writes=("st_kappa", "rate:u"), args=force_args))
+                                  only=below_threshold_with_gradient, finish=force_on_band,
+                                  writes=("st_kappa", "rate:u"), args=force_args))
         else:
             terms.append(PairTerm("surface_force", "fluid", finish=force_on_interface, writes=("rate:u",),
                                   args=force_args))
