@@ -213,6 +213,20 @@ def test_corrected_colour_gradient_integrates_to_the_jump_at_first_order():
         assert p - c == pytest.approx(0.0105, abs=0.002)                # the kernel sum, not resolution
 
 
+def test_interface_depth_of_a_lattice_circle():
+    """st_depth = (c~ - 1/2)/|n|, the depth below the smoothed colour's 1/2 level that
+    `curvature_at_interface` uses: against R - r on a lattice circle, mean error -0.05 / +0.02 dx
+    at 10 / 20 particles per radius, correlation 0.96 (the rms, 0.67 dx, is the jagged lattice
+    surface). A depth without the 1/2 or of the wrong sign fails both checks."""
+    for n in (10, 20):
+        P = lattice_circle(n).particles
+        R, dx = 1e-4, 1e-4 / n
+        on = P["st_valid"] == 1
+        true = R - np.linalg.norm(P["x"][on], axis=1)
+        assert abs(np.mean(P["st_depth"][on] - true)) < 0.15 * dx
+        assert np.corrcoef(P["st_depth"][on], true)[0, 1] > 0.9
+
+
 def test_impact_spreading_probe_on_a_lattice_film():
     """The spreading probe reads the width of a liquid film on the wall and its apex height:
     a film 3 D wide and D/4 thick, built on a lattice, gives beta = 3 and height 0.25."""

@@ -31,7 +31,7 @@ import numpy as np
 from numba import njit
 from pydantic import Field as F
 
-from sphkit.api import Field, PairTerm, PhaseProperty, Physics, PluginConfig, hookimpl
+from sphkit.api import Field, PairTerm, PhaseProperty, Physics, PluginConfig, hookimpl, w_self
 
 
 class SurfaceTensionConfig(PluginConfig):
@@ -46,6 +46,10 @@ class SurfaceTensionConfig(PluginConfig):
         False, description="colour gradient multiplied by the inverse kernel moment M^-1 (exact for linear "
                            "fields: removes the kernel sum's 1 % from the gradient's integral; with force_band "
                            "band the square drop's jump reads +2 to +3 % at 20-40 per D, docs/interface.md)")
+    curvature_at_interface: bool = F(
+        False, description="kappa/(1 + kappa d), d the particle's depth below the smoothed colour's 1/2 level: "
+                           "the curvature of the interface, not of the particle's own level surface (the force "
+                           "sits on the liquid side, at r < R)")
     force_band: str = F("interface", pattern="^(interface|band)$",
                         description="interface: the force on the particles above normal_threshold only; band: on "
                                     "every particle with a colour gradient, kappa below the threshold the mean "
@@ -80,23 +84,27 @@ def _moment(s, rx, ry, rz):
 
 
 @njit(inline="always")
-def colour_gradient(a, b, f, rx, ry, rz, m, rho, colour, phase, heavy):
-    s = m[b] / rho[b] * f
+def colour_gradient(a, b, w, f, rx, ry, rz, m, rho, colour, phase, heavy):
+    vb = m[b] / rho[b]
+    s = vb * f
     n0, n1, n2, g0, g1, g2 = _colour_sums(a, b, s, rx, ry, rz, rho, colour, phase, heavy)
     m00, m01, m02, m11, m12, m22 = _moment(s, rx, ry, rz)
-    return n0, n1, n2, g0, g1, g2, 0.0, 0.0, 0.0, 0.0, m00, m01, m02, m11, m12, m22
+    return (n0, n1, n2, g0, g1, g2, 0.0, 0.0, 0.0, 0.0, m00, m01, m02, m11, m12, m22,
+            vb * w * colour[phase[b]], vb * w)
 
 
 @njit(inline="always")
-def colour_gradient_walls(a, b, f, rx, ry, rz, m, rho, colour, phase, mobile, heavy, rho0,
+def colour_gradient_walls(a, b, w, f, rx, ry, rz, m, rho, colour, phase, mobile, heavy, rho0,
                           V_wall, rho_wall):
-    """As colour_gradient, plus sum V_w grad W toward the walls (the wall normal)."""
+    """As colour_gradient, plus sum V_w grad W toward the walls (the wall normal); the smoothed
+    colour's sums are over the fluid only."""
     if mobile[b]:
-        return colour_gradient(a, b, f, rx, ry, rz, m, rho, colour, phase, heavy)
+        return colour_gradient(a, b, w, f, rx, ry, rz, m, rho, colour, phase, heavy)
     ka = phase[a]
     s = rho0[ka] * V_wall[b] / rho_wall[b, ka] * f
     m00, m01, m02, m11, m12, m22 = _moment(s, rx, ry, rz)
-    return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, s * rx, s * ry, s * rz, 1.0, m00, m01, m02, m11, m12, m22
+    return (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, s * rx, s * ry, s * rz, 1.0, m00, m01, m02, m11, m12, m22,
+            0.0, 0.0)
 
 
 @njit(inline="always")
@@ -127,7 +135,8 @@ def _solve_moment(acc, dim, v0, v1, v2):
 
 
 @njit(inline="always")
-def interface_normal(a, acc, dim, st_unit, st_grad, st_valid, thr, cos_t, sin_t, wetting, corrected):
+def interface_normal(a, acc, dim, m, rho, colour, phase, st_unit, st_grad, st_valid, st_depth, thr, cos_t,
+                     sin_t, wetting, corrected, w0):
     """Unit normal where |n| > thr; next to a wall turned to the contact angle. Corrected: n and g
     multiplied by M^-1 (a gradient exact for linear fields, so its integral across the band is
     the colour's jump, 1, instead of the kernel sum's 1.01 on a lattice and more in disorder)."""
@@ -149,9 +158,15 @@ def interface_normal(a, acc, dim, st_unit, st_grad, st_valid, thr, cos_t, sin_t,
         s += n2 * n2
     s = math.sqrt(s)
     st_valid[a] = 0
+    st_depth[a] = 0.0
     if s <= thr:
         return
     st_valid[a] = 1
+    # depth below the smoothed colour's 1/2 level along the normal, (c~ - 1/2)/|grad c|
+    va = m[a] / rho[a]
+    shep = acc[17] + va * w0
+    if shep > 0.0:
+        st_depth[a] = ((acc[16] + va * w0 * colour[phase[a]]) / shep - 0.5) / s
     st_unit[a, 0] = n0 / s
     if dim > 1:
         st_unit[a, 1] = n1 / s
@@ -221,7 +236,7 @@ def divergence_sums(a, b, f, rx, ry, rz, dim, m, rho, st_unit, st_valid):
 
 
 @njit(inline="always")
-def curvature(a, acc, dim, st_valid, st_kappa):
+def curvature(a, acc, dim, st_valid, st_kappa, st_depth, at_interface):
     """kappa = -div(n^) = -trace(G M^-1), the first-order-corrected divergence: exact for a
     linear field whatever the neighbourhood, which matters in the thin band of interface
     particles where the plain or scalar-normalised divergence overestimates the curvature
@@ -262,7 +277,12 @@ def curvature(a, acc, dim, st_valid, st_kappa):
         div = (acc[0] * v00 + acc[1] * v10 + acc[2] * v20
                + acc[3] * v01 + acc[4] * v11 + acc[5] * v21
                + acc[6] * v02 + acc[7] * v12 + acc[8] * v22)
-    st_kappa[a] = -div
+    kap = -div
+    if at_interface:  # the curvature of the 1/2 level, not of the particle's own level surface
+        q = kap * st_depth[a]
+        if -0.5 < q < 0.5:
+            kap = kap / (1.0 + q)
+    st_kappa[a] = kap
 
 
 @njit(inline="always")
@@ -391,7 +411,8 @@ class SurfaceTension(Physics):
         return [Field("st_unit", components="dim", doc="unit interface normal, into the liquid"),
                 Field("st_grad", components="dim", doc="colour gradient weighted toward the heavy phase [1/m]"),
                 Field("st_valid", dtype="int8", doc="1: on the interface (|n| h > normal_threshold)"),
-                Field("st_kappa", doc="interface curvature [1/m]")]
+                Field("st_kappa", doc="interface curvature [1/m]"),
+                Field("st_depth", doc="depth below the smoothed colour's 1/2 level along the normal [m]")]
 
     def setup(self, sim):
         self.sigma, self.colour = self._sigma(sim.scene.phases)
@@ -407,11 +428,11 @@ class SurfaceTension(Physics):
                              "masses: only the axial net would be a momentum error); leave it unset there")
         wetting = scene.n_wall > 0
         normals = PairTerm("normals", "fluid-any" if wetting else "fluid-fluid",
-                           pair=colour_gradient_walls if wetting else colour_gradient, sums=16,
-                           finish=interface_normal, writes=("st_unit", "st_grad", "st_valid"),
-                           args=("colour", "heavy", "thr", "cos_t", "sin_t", "wetting", "corrected"))
+                           pair=colour_gradient_walls if wetting else colour_gradient, sums=18,
+                           finish=interface_normal, writes=("st_unit", "st_grad", "st_valid", "st_depth"),
+                           args=("colour", "heavy", "thr", "cos_t", "sin_t", "wetting", "corrected", "w0"))
         terms = [normals, PairTerm("curvature", "fluid-fluid", pair=divergence_sums, sums=18, finish=curvature,
-                                   only=on_interface, writes=("st_kappa",))]
+                                   only=on_interface, writes=("st_kappa",), args=("at_interface",))]
         if scene.axisymmetric and self.config.hoop_curvature:
             terms.append(PairTerm("hoop_curvature", "fluid-fluid", pair=radial_normal_gradient, sums=2,
                                   finish=hoop_curvature, only=on_interface, writes=("st_kappa",),
@@ -453,7 +474,8 @@ class SurfaceTension(Physics):
                 "liquid_only": self.config.weighting == "liquid",
                 "thr": self.config.normal_threshold / sim.h, "cos_t": self.cos_t, "sin_t": self.sin_t,
                 "wetting": self.config.contact_angle is not None, "sigma": self.sigma,
-                "corrected": self.config.gradient_correction,
+                "corrected": self.config.gradient_correction, "at_interface": self.config.curvature_at_interface,
+                "w0": w_self(sim.kernel, sim.dim, sim.h),
                 "r_axis": self.config.axis_blend * sim.h}
 
     def dt_limit(self, sim):
