@@ -13,7 +13,7 @@ the case gives `radius`; sigma and mu of the drop's phase):
                      the value at the end
   spurious_speed     the largest |u| of the fluid, in units of sigma/mu (reference 0), sampled with
                      the jump and averaged over the run's second half: at one instant it is one
-                     particle's speed, and two runs that differ by round-off read 0.0058 and
+                     particle's speed, and two runs with the same settings read 0.0058 and
                      0.024 (square drop, 20 per D, 30 ms; docs/interface.md)
   spurious_speed_drop  the same of max |u - u_drop| over the drop's own particles, in the drop's
                      frame (the gas's speeds excluded)
