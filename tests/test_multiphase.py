@@ -219,7 +219,7 @@ def test_interface_depth_of_a_lattice_circle():
     at 10 / 20 particles per radius, correlation 0.96 (the rms, 0.67 dx, is the jagged lattice
     surface). A depth without the 1/2 or of the wrong sign fails both checks."""
     for n in (10, 20):
-        P = lattice_circle(n).particles
+        P = lattice_circle(n, curvature_at_interface=True).particles
         R, dx = 1e-4, 1e-4 / n
         on = P["st_valid"] == 1
         true = R - np.linalg.norm(P["x"][on], axis=1)

@@ -84,22 +84,38 @@ def _moment(s, rx, ry, rz):
 
 
 @njit(inline="always")
-def colour_gradient(a, b, w, f, rx, ry, rz, m, rho, colour, phase, heavy):
-    vb = m[b] / rho[b]
-    s = vb * f
-    n0, n1, n2, g0, g1, g2 = _colour_sums(a, b, s, rx, ry, rz, rho, colour, phase, heavy)
-    m00, m01, m02, m11, m12, m22 = _moment(s, rx, ry, rz)
-    return (n0, n1, n2, g0, g1, g2, 0.0, 0.0, 0.0, 0.0, m00, m01, m02, m11, m12, m22,
-            vb * w * colour[phase[b]], vb * w)
+def colour_gradient(a, b, f, rx, ry, rz, m, rho, colour, phase, heavy):
+    n0, n1, n2, g0, g1, g2 = _colour_sums(a, b, m[b] / rho[b] * f, rx, ry, rz, rho, colour, phase, heavy)
+    return n0, n1, n2, g0, g1, g2, 0.0, 0.0, 0.0, 0.0
 
 
 @njit(inline="always")
-def colour_gradient_walls(a, b, w, f, rx, ry, rz, m, rho, colour, phase, mobile, heavy, rho0,
+def colour_gradient_walls(a, b, f, rx, ry, rz, m, rho, colour, phase, mobile, heavy, rho0,
                           V_wall, rho_wall):
-    """As colour_gradient, plus sum V_w grad W toward the walls (the wall normal); the smoothed
-    colour's sums are over the fluid only."""
+    """As colour_gradient, plus sum V_w grad W toward the walls (the wall normal)."""
     if mobile[b]:
-        return colour_gradient(a, b, w, f, rx, ry, rz, m, rho, colour, phase, heavy)
+        return colour_gradient(a, b, f, rx, ry, rz, m, rho, colour, phase, heavy)
+    ka = phase[a]
+    s = rho0[ka] * V_wall[b] / rho_wall[b, ka] * f
+    return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, s * rx, s * ry, s * rz, 1.0
+
+
+@njit(inline="always")
+def colour_gradient_moments(a, b, w, f, rx, ry, rz, m, rho, colour, phase, heavy):
+    """colour_gradient, then the kernel moment M and the smoothed colour's two sums (only where
+    gradient_correction or curvature_at_interface asks for them: 8 more sums per pair)."""
+    vb = m[b] / rho[b]
+    m00, m01, m02, m11, m12, m22 = _moment(vb * f, rx, ry, rz)
+    return (colour_gradient(a, b, f, rx, ry, rz, m, rho, colour, phase, heavy)
+            + (m00, m01, m02, m11, m12, m22, vb * w * colour[phase[b]], vb * w))
+
+
+@njit(inline="always")
+def colour_gradient_walls_moments(a, b, w, f, rx, ry, rz, m, rho, colour, phase, mobile, heavy, rho0,
+                                  V_wall, rho_wall):
+    """As colour_gradient_moments next to walls; the smoothed colour's sums are over the fluid only."""
+    if mobile[b]:
+        return colour_gradient_moments(a, b, w, f, rx, ry, rz, m, rho, colour, phase, heavy)
     ka = phase[a]
     s = rho0[ka] * V_wall[b] / rho_wall[b, ka] * f
     m00, m01, m02, m11, m12, m22 = _moment(s, rx, ry, rz)
@@ -135,16 +151,36 @@ def _solve_moment(acc, dim, v0, v1, v2):
 
 
 @njit(inline="always")
-def interface_normal(a, acc, dim, m, rho, colour, phase, st_unit, st_grad, st_valid, st_depth, thr, cos_t,
-                     sin_t, wetting, corrected, w0):
-    """Unit normal where |n| > thr; next to a wall turned to the contact angle. Corrected: n and g
-    multiplied by M^-1 (a gradient exact for linear fields, so its integral across the band is
-    the colour's jump, 1, instead of the kernel sum's 1.01 on a lattice and more in disorder)."""
+def interface_normal(a, acc, dim, st_unit, st_grad, st_valid, thr, cos_t, sin_t, wetting):
+    """Unit normal where |n| > thr; next to a wall turned to the contact angle."""
+    _set_normal(a, acc, dim, acc[0], acc[1], acc[2], acc[3], acc[4], acc[5], st_unit, st_grad, st_valid,
+                thr, cos_t, sin_t, wetting)
+
+
+@njit(inline="always")
+def interface_normal_moments(a, acc, dim, m, rho, colour, phase, st_unit, st_grad, st_valid, st_depth, thr,
+                             cos_t, sin_t, wetting, corrected, w0):
+    """interface_normal with the moment sums. Corrected: n and g multiplied by M^-1 (a gradient exact
+    for linear fields, so its integral across the band is the colour's jump, 1, instead of the kernel
+    sum's 1.01 on a lattice and more in disorder). st_depth: the depth below the smoothed colour's
+    1/2 level along the normal, (c~ - 1/2)/|n|."""
     n0, n1, n2 = acc[0], acc[1], acc[2]
     g0, g1, g2 = acc[3], acc[4], acc[5]
     if corrected:
         n0, n1, n2 = _solve_moment(acc, dim, n0, n1, n2)
         g0, g1, g2 = _solve_moment(acc, dim, g0, g1, g2)
+    s = _set_normal(a, acc, dim, n0, n1, n2, g0, g1, g2, st_unit, st_grad, st_valid, thr, cos_t, sin_t, wetting)
+    st_depth[a] = 0.0
+    va = m[a] / rho[a]
+    shep = acc[17] + va * w0
+    if st_valid[a] and shep > 0.0:
+        st_depth[a] = ((acc[16] + va * w0 * colour[phase[a]]) / shep - 0.5) / s
+
+
+@njit(inline="always")
+def _set_normal(a, acc, dim, n0, n1, n2, g0, g1, g2, st_unit, st_grad, st_valid, thr, cos_t, sin_t, wetting):
+    """Store g and, where |n| > thr, the unit normal (turned to the contact angle next to a wall);
+    returns |n|."""
     st_grad[a, 0] = g0
     st_unit[a, 0] = 0.0
     s = n0 * n0
@@ -158,15 +194,9 @@ def interface_normal(a, acc, dim, m, rho, colour, phase, st_unit, st_grad, st_va
         s += n2 * n2
     s = math.sqrt(s)
     st_valid[a] = 0
-    st_depth[a] = 0.0
     if s <= thr:
-        return
+        return s
     st_valid[a] = 1
-    # depth below the smoothed colour's 1/2 level along the normal, (c~ - 1/2)/|grad c|
-    va = m[a] / rho[a]
-    shep = acc[17] + va * w0
-    if shep > 0.0:
-        st_depth[a] = ((acc[16] + va * w0 * colour[phase[a]]) / shep - 0.5) / s
     st_unit[a, 0] = n0 / s
     if dim > 1:
         st_unit[a, 1] = n1 / s
@@ -197,6 +227,7 @@ def interface_normal(a, acc, dim, m, rho, colour, phase, st_unit, st_grad, st_va
                     st_unit[a, 1] = t1 / st * sin_t - nw1 * cos_t
                 if dim > 2:
                     st_unit[a, 2] = t2 / st * sin_t - nw2 * cos_t
+    return s
 
 
 @njit(inline="always")
@@ -427,10 +458,17 @@ class SurfaceTension(Physics):
             raise ValueError("physics.surface_tension.zero_net_force: not written for axisymmetric runs (ring "
                              "masses: only the axial net would be a momentum error); leave it unset there")
         wetting = scene.n_wall > 0
-        normals = PairTerm("normals", "fluid-any" if wetting else "fluid-fluid",
-                           pair=colour_gradient_walls if wetting else colour_gradient, sums=18,
-                           finish=interface_normal, writes=("st_unit", "st_grad", "st_valid", "st_depth"),
-                           args=("colour", "heavy", "thr", "cos_t", "sin_t", "wetting", "corrected", "w0"))
+        moments = self.config.gradient_correction or self.config.curvature_at_interface
+        if moments:
+            pair = colour_gradient_walls_moments if wetting else colour_gradient_moments
+            finish, sums, writes = interface_normal_moments, 18, ("st_unit", "st_grad", "st_valid", "st_depth")
+            args = ("colour", "heavy", "thr", "cos_t", "sin_t", "wetting", "corrected", "w0")
+        else:
+            pair = colour_gradient_walls if wetting else colour_gradient
+            finish, sums, writes = interface_normal, 10, ("st_unit", "st_grad", "st_valid")
+            args = ("colour", "heavy", "thr", "cos_t", "sin_t", "wetting")
+        normals = PairTerm("normals", "fluid-any" if wetting else "fluid-fluid", pair=pair, sums=sums,
+                           finish=finish, writes=writes, args=args)
         terms = [normals, PairTerm("curvature", "fluid-fluid", pair=divergence_sums, sums=18, finish=curvature,
                                    only=on_interface, writes=("st_kappa",), args=("at_interface",))]
         if scene.axisymmetric and self.config.hoop_curvature:

@@ -117,18 +117,22 @@ class DropCheck(Physics):
             self.speeds.append((sim.t, v, *self._drop_frame_speeds(sim)))
         self.steps += 1
 
-    def _drop_frame_speeds(self, sim) -> tuple[float, float]:
-        """(max, rms) of |u - u_drop| over the drop's particles (u_drop: its mass-weighted velocity;
-        axisymmetric: its axial part only, a ring's u_r is no translation)."""
-        P = sim.particles
-        drop = self._drop(sim)
-        if not drop.any():
-            return float("nan"), float("nan")
+    def _drop_velocity(self, P, drop) -> np.ndarray:
+        """The drop's mass-weighted velocity (axisymmetric: its axial part only, a ring's u_r is no
+        translation)."""
         m = P["m"][drop]
         u_drop = (m[:, None] * P["u"][drop]).sum(axis=0) / m.sum()
         if self.axi:
             u_drop[0] = 0.0
-        rel = np.linalg.norm(P["u"][drop] - u_drop, axis=1)
+        return u_drop
+
+    def _drop_frame_speeds(self, sim) -> tuple[float, float]:
+        """(max, rms) of |u - u_drop| over the drop's particles."""
+        P = sim.particles
+        drop = self._drop(sim)
+        if not drop.any():
+            return float("nan"), float("nan")
+        rel = np.linalg.norm(P["u"][drop] - self._drop_velocity(P, drop), axis=1)
         return float(rel.max()), float(np.sqrt(np.mean(rel ** 2)))
 
     def _jump(self, sim, R: float | None = None) -> tuple[float, float]:
@@ -163,10 +167,7 @@ class DropCheck(Physics):
         ts, *samples = np.array(self.speeds + [(sim.t, speed_end, *self._drop_frame_speeds(sim))]).T
         second = ts >= 0.5 * sim.t
         speed, speed_drop, rms_drop = (float(np.nanmean(v[second])) for v in samples)
-        m_drop = P["m"][drop]
-        u_drop = (m_drop[:, None] * P["u"][drop]).sum(axis=0) / m_drop.sum()  # the drop's own velocity
-        if self.axi:
-            u_drop[0] = 0.0  # a ring's u_r is no translation
+        u_drop = self._drop_velocity(P, drop)
         scale = mu / sigma if sigma > 0 and mu > 0 else float("nan")
         drop_speed = float(np.linalg.norm(u_drop)) * scale
         escaped = int(np.sum(drop & (d > R + 3 * sim.dx)))
