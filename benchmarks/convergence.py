@@ -167,7 +167,8 @@ def plot(names: list[str]) -> None:
     fig, ax = plt.subplots(figsize=(7, 4.5))
     main = {"osc": "period", "rest": "pressure_jump", "square": "pressure_jump", "sessile": "contact_angle_deg",
             "dam_break": "front_mean_error", "rayleigh_taylor": "spike_error"}
-    for name in names:
+    colours = plt.get_cmap("tab20").colors  # eleven studies: the default cycle has ten colours
+    for i, name in enumerate(names):
         s = STUDIES[name]
         key = next(v for k, v in main.items() if name.startswith(k))
         xs, ys = [], []
@@ -178,7 +179,7 @@ def plot(names: list[str]) -> None:
                 xs.append(n)
                 ys.append(err)
         if xs:
-            ax.loglog(xs, ys, "o-", label=f"{name}: {key}")
+            ax.loglog(xs, ys, "os^"[i % 3] + "-", color=colours[(2 * i) % 20 + (i // 10)], label=f"{name}: {key}")
     ax.set_xlabel("particles per drop diameter (sessile: per radius; dam break: per column width)")
     ax.set_ylabel("relative error")
     ax.grid(True, which="both", alpha=0.3)
