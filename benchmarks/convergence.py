@@ -1,7 +1,7 @@
 """Resolution study of the two-phase cases: every case at three resolutions, its error from
 summary.json, the observed order between successive resolutions, and a plot.
 
-    python3 benchmarks/convergence.py              # runs everything (about 45 minutes on 2 cores)
+    python3 benchmarks/convergence.py              # runs everything (about an hour on 2 cores)
     python3 benchmarks/convergence.py --reuse      # only rebuild the tables from finished runs
     python3 benchmarks/convergence.py --only square sessile90
     python3 benchmarks/convergence.py --only square --variant band --set physics.surface_tension.force_band=band
