@@ -267,24 +267,21 @@ def divergence_sums(a, b, f, rx, ry, rz, dim, m, rho, st_unit, st_valid):
 
 
 @njit(inline="always")
-def curvature(a, acc, dim, st_valid, st_kappa, st_depth, at_interface):
+def _corrected_curvature(acc, dim):
     """kappa = -div(n^) = -trace(G M^-1), the first-order-corrected divergence: exact for a
     linear field whatever the neighbourhood, which matters in the thin band of interface
     particles where the plain or scalar-normalised divergence overestimates the curvature
-    (measured by up to 40 %)."""
-    st_kappa[a] = 0.0
-    if not st_valid[a]:
-        return
+    (measured by up to 40 %). 0 where M is singular."""
     div = 0.0
     if dim == 1:
         if acc[9] == 0.0:
-            return
+            return 0.0
         div = acc[0] / acc[9]
     elif dim == 2:
         m00, m01, m10, m11 = acc[9], acc[10], acc[12], acc[13]
         det = m00 * m11 - m01 * m10
         if abs(det) < 1e-12 * (m00 * m11 + 1e-300):
-            return
+            return 0.0
         i00, i01, i10, i11 = m11 / det, -m01 / det, -m10 / det, m00 / det
         div = acc[0] * i00 + acc[1] * i10 + acc[3] * i01 + acc[4] * i11
     else:
@@ -296,7 +293,7 @@ def curvature(a, acc, dim, st_valid, st_kappa, st_depth, at_interface):
         c02 = m10 * m21 - m11 * m20
         det = m00 * c00 + m01 * c01 + m02 * c02
         if abs(det) < 1e-300:
-            return
+            return 0.0
         # inverse, row-major: inv[i][j]
         v00, v10, v20 = c00 / det, c01 / det, c02 / det
         v01 = (m02 * m21 - m01 * m22) / det
@@ -308,12 +305,24 @@ def curvature(a, acc, dim, st_valid, st_kappa, st_depth, at_interface):
         div = (acc[0] * v00 + acc[1] * v10 + acc[2] * v20
                + acc[3] * v01 + acc[4] * v11 + acc[5] * v21
                + acc[6] * v02 + acc[7] * v12 + acc[8] * v22)
-    kap = -div
-    if at_interface:  # the curvature of the 1/2 level, not of the particle's own level surface
+    return -div
+
+
+@njit(inline="always")
+def curvature(a, acc, dim, st_valid, st_kappa):
+    """The corrected curvature of each interface particle's own level surface; 0 off the interface."""
+    st_kappa[a] = _corrected_curvature(acc, dim) if st_valid[a] else 0.0
+
+
+@njit(inline="always")
+def curvature_of_half_level(a, acc, dim, st_valid, st_kappa, st_depth):
+    """curvature_at_interface: kappa/(1 + kappa d), the curvature of the smoothed colour's 1/2 level
+    at the particle's depth d below it (unchanged where |kappa d| >= 1/2)."""
+    st_kappa[a] = 0.0
+    if st_valid[a]:
+        kap = _corrected_curvature(acc, dim)
         q = kap * st_depth[a]
-        if -0.5 < q < 0.5:
-            kap = kap / (1.0 + q)
-    st_kappa[a] = kap
+        st_kappa[a] = kap / (1.0 + q) if -0.5 < q < 0.5 else kap
 
 
 @njit(inline="always")
@@ -442,8 +451,13 @@ class SurfaceTension(Physics):
         return [Field("st_unit", components="dim", doc="unit interface normal, into the liquid"),
                 Field("st_grad", components="dim", doc="colour gradient weighted toward the heavy phase [1/m]"),
                 Field("st_valid", dtype="int8", doc="1: on the interface (|n| h > normal_threshold)"),
-                Field("st_kappa", doc="interface curvature [1/m]"),
-                Field("st_depth", doc="depth below the smoothed colour's 1/2 level along the normal [m]")]
+                Field("st_kappa", doc="interface curvature [1/m]")] + (
+                [Field("st_depth", doc="depth below the smoothed colour's 1/2 level along the normal [m]")]
+                if self._moments() else [])
+
+    def _moments(self) -> bool:
+        """Whether the normals pass also sums the kernel moment and the smoothed colour."""
+        return self.config.gradient_correction or self.config.curvature_at_interface
 
     def setup(self, sim):
         self.sigma, self.colour = self._sigma(sim.scene.phases)
@@ -458,8 +472,7 @@ class SurfaceTension(Physics):
             raise ValueError("physics.surface_tension.zero_net_force: not written for axisymmetric runs (ring "
                              "masses: only the axial net would be a momentum error); leave it unset there")
         wetting = scene.n_wall > 0
-        moments = self.config.gradient_correction or self.config.curvature_at_interface
-        if moments:
+        if self._moments():
             pair = colour_gradient_walls_moments if wetting else colour_gradient_moments
             finish, sums, writes = interface_normal_moments, 18, ("st_unit", "st_grad", "st_valid", "st_depth")
             args = ("colour", "heavy", "thr", "cos_t", "sin_t", "wetting", "corrected", "w0")
@@ -469,8 +482,9 @@ class SurfaceTension(Physics):
             args = ("colour", "heavy", "thr", "cos_t", "sin_t", "wetting")
         normals = PairTerm("normals", "fluid-any" if wetting else "fluid-fluid", pair=pair, sums=sums,
                            finish=finish, writes=writes, args=args)
-        terms = [normals, PairTerm("curvature", "fluid-fluid", pair=divergence_sums, sums=18, finish=curvature,
-                                   only=on_interface, writes=("st_kappa",), args=("at_interface",))]
+        terms = [normals, PairTerm("curvature", "fluid-fluid", pair=divergence_sums, sums=18,
+                                   finish=curvature_of_half_level if self.config.curvature_at_interface else curvature,
+                                   only=on_interface, writes=("st_kappa",))]
         if scene.axisymmetric and self.config.hoop_curvature:
             terms.append(PairTerm("hoop_curvature", "fluid-fluid", pair=radial_normal_gradient, sums=2,
                                   finish=hoop_curvature, only=on_interface, writes=("st_kappa",),
@@ -512,7 +526,7 @@ class SurfaceTension(Physics):
                 "liquid_only": self.config.weighting == "liquid",
                 "thr": self.config.normal_threshold / sim.h, "cos_t": self.cos_t, "sin_t": self.sin_t,
                 "wetting": self.config.contact_angle is not None, "sigma": self.sigma,
-                "corrected": self.config.gradient_correction, "at_interface": self.config.curvature_at_interface,
+                "corrected": self.config.gradient_correction,
                 "w0": w_self(sim.kernel, sim.dim, sim.h),
                 "r_axis": self.config.axis_blend * sim.h}
 
