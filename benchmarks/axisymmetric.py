@@ -1,16 +1,18 @@
 """Axisymmetric benchmarks: the drop at rest (Laplace jump 2 sigma / R) at three resolutions and
-without the azimuthal curvature, the mode-2 oscillation at one (15 per D), the drop impact at one (16 per D).
+without the azimuthal curvature and with the ring pressure force, the mode-2 oscillation at 15 per D
+and with the ring pressure force (15, 20 per D), the drop impact at one (16 per D).
 
-    python3 benchmarks/axisymmetric.py                  # about 30 minutes on one (shared) core
+    python3 benchmarks/axisymmetric.py                  # about 15 minutes on 2 cores
     python3 benchmarks/axisymmetric.py --only rest osc  # some sections; the others from earlier runs
     python3 benchmarks/axisymmetric.py --reuse          # rebuild the tables from finished runs
 
 Writes the generated part of docs/axisymmetric.md (below its hand-written part and a rule).
-Runs go one at a time, one thread (NUMBA_NUM_THREADS=1), so the wall times compare.
+Runs go two at a time (--jobs), one thread each (NUMBA_NUM_THREADS=1).
 """
 from __future__ import annotations
 
 import argparse
+from concurrent.futures import ThreadPoolExecutor
 import json
 import os
 import subprocess
@@ -25,9 +27,15 @@ WORK = ROOT / "benchmarks" / "work" / "axisymmetric"
 RUNS = {
     "rest": [(f"{n} per D", "drop_at_rest_axisymmetric.yaml", n, (f"resolution.nx={n}",)) for n in (10, 15, 20)]
     + [("10 per D, no azimuthal curvature", "drop_at_rest_axisymmetric.yaml", 10,
-        ("resolution.nx=10", "physics.surface_tension.hoop_curvature=false"))],
-    # 20 per D is not run: about 50 CPU minutes for 7 ms on this machine (stopped at 0.7 ms)
-    "osc": [(f"{n} per D", "drop_oscillation_axisymmetric.yaml", n, (f"resolution.nx={n}",)) for n in (15,)],
+        ("resolution.nx=10", "physics.surface_tension.hoop_curvature=false"))]
+    + [(f"{n} per D, ring pressure force, plain hoop divergence", "drop_at_rest_axisymmetric.yaml", n,
+        (f"resolution.nx={n}", "physics.momentum.axisymmetric_pressure=ring", "physics.continuity.axis_blend=0"))
+       for n in (10, 15, 20)],
+    "osc": [("15 per D", "drop_oscillation_axisymmetric.yaml", 15, ("resolution.nx=15",))]
+    + [(f"{n} per D, ring pressure force", "drop_oscillation_axisymmetric.yaml", n,
+        (f"resolution.nx={n}", "physics.momentum.axisymmetric_pressure=ring")) for n in (15, 20)]
+    + [("15 per D, ring pressure force, plain hoop divergence", "drop_oscillation_axisymmetric.yaml", 15,
+        ("resolution.nx=15", "physics.momentum.axisymmetric_pressure=ring", "physics.continuity.axis_blend=0"))],
     "impact": [("16 per D", "drop_impact_axisymmetric.yaml", 16, ())],
 }
 
@@ -69,14 +77,15 @@ def rest_table(runs: list[tuple[str, dict]]) -> list[str]:
 def osc_table(runs: list[tuple[str, dict]]) -> list[str]:
     lines = ["### Mode-2 oscillation (`cases/drop_oscillation_axisymmetric.yaml`, water/air, Oh = 0.005, 7 ms)", "",
              "| resolution | status | period [ms] | Lamb [ms] | error | damping rate [1/s] | Lamb's "
-             "(n-1)(2n+1) nu/R^2 [1/s] | zero crossings | escaped | wall [s] |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "(n-1)(2n+1) nu/R^2 [1/s] | zero crossings | escaped | centroid drift [R] | wall [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for label, s in runs:
         lines.append(
             f"| {label} | {s['status']} | {1e3 * _m(s, 'period'):.3f} | {1e3 * _m(s, 'period', 'reference'):.3f} "
             f"| {100 * _m(s, 'period', 'error'):.1f} % | {_m(s, 'damping_rate'):.1f} "
             f"| {_m(s, 'damping_rate', 'reference'):.1f} | {_m(s, 'zero_crossings'):.0f} "
-            f"| {_m(s, 'escaped_particles'):.0f} | {s.get('wall_s', float('nan')):.0f} |")
+            f"| {_m(s, 'escaped_particles'):.0f} | {_m(s, 'centroid_drift'):.3f} "
+            f"| {s.get('wall_s', float('nan')):.0f} |")
     return lines
 
 
@@ -99,18 +108,24 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--reuse", action="store_true", help="only rebuild from finished runs")
     ap.add_argument("--only", nargs="*", choices=list(RUNS), help="run these sections; the rest from earlier runs")
+    ap.add_argument("--jobs", type=int, default=2, help="runs at a time (one thread each)")
     args = ap.parse_args()
     WORK.mkdir(parents=True, exist_ok=True)
     tables = {"rest": rest_table, "osc": osc_table, "impact": impact_table}
     text = ["<!-- written by benchmarks/axisymmetric.py: do not edit by hand -->", "",
             "## Measured (benchmarks/axisymmetric.py; one thread, a machine shared with other runs)", ""]
+    jobs = []
     for section, runs in RUNS.items():
         reuse = args.reuse or (args.only is not None and section not in args.only)
-        done = []
         for label, case, _, sets in runs:
             name = f"{section}_" + "_".join(s.split("=")[-1] for s in sets) if sets else section
-            done.append((label, run(name, case, sets, reuse)))
-            print(f"{section} {label}: {done[-1][1]['status']}", flush=True)
+            jobs.append((section, label, name, case, sets, reuse))
+    with ThreadPoolExecutor(max_workers=args.jobs) as pool:  # each run is its own process
+        results = list(pool.map(lambda j: run(*j[2:]), jobs))
+    for section in RUNS:
+        done = [(j[1], res) for j, res in zip(jobs, results) if j[0] == section]
+        for label, res in done:
+            print(f"{section} {label}: {res['status']}", flush=True)
         text += tables[section](done) + [""]
     page = DOCS / "axisymmetric.md"
     hand = page.read_text().split("\n---\n")[0] if page.exists() else "# Axisymmetric runs\n"

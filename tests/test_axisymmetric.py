@@ -156,3 +156,31 @@ def test_the_jump_check_fails_without_the_azimuthal_curvature(tmp_path):
     drop settles near sigma / R and the 5 % tolerance fails (measured 52 % low)."""
     off = _rest(tmp_path, "no_hoop", "physics.surface_tension.hoop_curvature=false").metrics
     assert off["pressure_jump"]["error"] > 0.40
+
+
+@pytest.mark.parametrize("form, conserved", [("ring", True), ("planar", False)])
+def test_the_ring_pressure_force_conserves_axial_momentum(form, conserved):
+    """The ring form's pair forces 2 pi r_a m_a a_a are antisymmetric per pair, so sum m u_z
+    (ring masses) is conserved to round-off on any arrangement of particles away from the axis
+    (pairs with mirror particles are not: their weight r_a + r_b takes the mirror's r < 0, see
+    docs/axisymmetric.md); the planar gradient on ring particles is not (the failing case)."""
+    raw = axi_box(physics={"continuity": {"delta": 0.0},
+                           "momentum": {"pressure_form": "volume_product", "axisymmetric_pressure": form}})
+    raw["phases"]["liquid"]["mu"] = 0.0
+    # a hollow cylinder, r from 1.5e-5 (beyond the mirror particles' reach), no wall: fluid pairs only
+    raw["bodies"] = [{"shape": "box", "lo": [1.5e-5, -5e-5], "hi": [5e-5, 5e-5], "phase": "liquid"}]
+    sim = Simulation(case_from(raw))
+    sim.setup()
+    P = sim.particles
+    real = P["mobile"] == 1
+    rng = np.random.default_rng(3)
+    P["x"][real] += 0.2 * sim.dx * rng.uniform(-1, 1, (int(real.sum()), 2))
+    P["x"][real, 0] = np.abs(P["x"][real, 0])
+    P["rho"][real] *= 1.0 + 0.01 * rng.uniform(-1, 1, int(real.sum()))
+    sim.reorder()
+    sim.evaluate()
+    real = P["mobile"] == 1
+    force_z = P["m"][real] * P.rate("u")[real, 1]
+    imbalance = abs(force_z.sum()) / np.abs(force_z).sum()
+    assert not np.any(P["mobile"] == GHOST)
+    assert (imbalance < 1e-12) if conserved else (imbalance > 1e-5), imbalance  # measured 4e-17 / 2e-4

@@ -49,7 +49,8 @@ class ContinuityConfig(PluginConfig):
                             "sets a temperature), whose particles gain mass; [] for none")
     axis_blend: float = F(2.0, ge=0.0, le=4.0,
                           description="axisymmetric runs: u_r/r is blended with du_r/dr nearer the axis than "
-                                      "axis_blend h (0: plain u_r/r)")
+                                      "axis_blend h (0: plain u_r/r, the form momentum's ring pressure force "
+                                      "is conjugate to)")
     sound_speed_rule: Literal["common_speed", "common_stiffness"] = F(
         "common_stiffness", description="auto sound speeds: common_speed, c = factor U_ref in every phase; "
                                     "common_stiffness, c_k = sqrt(B / rho_k) with B = rho_heavy (factor U_ref)^2")
@@ -149,8 +150,9 @@ def hoop_divergence(a, acc, x, u, rho, phase, summed, r_axis, rate_rho):
     """Axisymmetric runs: the hoop part of the divergence, drho/dt -= rho u_r / r (the planar
     pair sums give rho (du_r/dr + du_z/dz); sphkit.axisymmetric). Nearer the axis than
     r_axis, u_r / r is blended with its limit on the axis, du_r/dr (L'Hopital), in proportion
-    r / r_axis: 1/r amplifies a single particle's u_r, and on the first column of particles
-    (r = dx/2) that fed back into an instability (docs/axisymmetric.md)."""
+    r / r_axis (axis_blend > 0): with the planar pressure force, 1/r amplified a single
+    particle's u_r on the first column of particles (r = dx/2) into an instability; the ring
+    pressure force is conjugate to the plain u_r / r instead (docs/axisymmetric.md)."""
     if summed[phase[a]]:
         return
     r = x[a, 0]
@@ -159,6 +161,13 @@ def hoop_divergence(a, acc, x, u, rho, phase, summed, r_axis, rate_rho):
         s = r / r_axis
         hoop = s * hoop + (1.0 - s) * acc[0]
     rate_rho[a] -= rho[a] * hoop
+
+
+@njit(inline="always")
+def plain_hoop_divergence(a, x, u, rho, phase, summed, rate_rho):
+    """Axisymmetric runs: drho/dt -= rho u_r / r, unblended (axis_blend = 0)."""
+    if not summed[phase[a]]:
+        rate_rho[a] -= rho[a] * u[a, 0] / x[a, 0]
 
 
 class Continuity(Physics):
@@ -325,8 +334,12 @@ class Continuity(Physics):
             terms.append(PairTerm("wall_divergence", "fluid-wall", into=("rate:rho",),
                                   pair=wall_volume_divergence if volume else wall_mass_divergence))
         if scene.axisymmetric:
-            terms.append(PairTerm("hoop_divergence", "fluid-fluid", pair=radial_gradient_u_r, sums=1,
-                                  finish=hoop_divergence, writes=("rate:rho",), args=("summed", "r_axis")))
+            if self.config.axis_blend > 0:
+                terms.append(PairTerm("hoop_divergence", "fluid-fluid", pair=radial_gradient_u_r, sums=1,
+                                      finish=hoop_divergence, writes=("rate:rho",), args=("summed", "r_axis")))
+            else:  # no radial gradient needed
+                terms.append(PairTerm("hoop_divergence", "fluid", finish=plain_hoop_divergence,
+                                      writes=("rate:rho",), args=("summed",)))
         return terms
 
     def pair_args(self, sim):

@@ -61,6 +61,11 @@ class MomentumConfig(PluginConfig):
         description="hu_adams form: extra pressure eps sigma / R_L between particles of different phases "
                     "(R_L: half the smallest extent of a liquid with surface tension); none: "
                     f"{AUTO_REPULSION} where a liquid with surface tension meets another fluid phase, else 0")
+    axisymmetric_pressure: Literal["ring", "planar"] = F(
+        "planar", description="axisymmetric runs with volume_product: planar, the planar gradient of p; ring, "
+                              "the force conjugate to the continuity equation with its hoop term, "
+                              "-sum_b V_b (r_a + r_b) p~ grad W / (rho_a r_a) + p_a / (rho_a r_a) e_r "
+                              "(conserves axial momentum; measured in docs/axisymmetric.md, not the default)")
     wall_pressure: Literal["own", "extrapolated"] = F(
         "own", description="hu_adams form next to walls: own, the particle's pressure carried hydrostatically "
                            "to the wall particle; extrapolated, the wall's Adami pressure (mixes the phases at a contact line)")
@@ -229,6 +234,56 @@ def hu_adams_wall(a, b, r, f, rx, ry, rz, dim, h, u, u_bc, m, rho, p, phase, mu,
 
 
 @njit(inline="always")
+def ring_pressure_pair(a, b, r, f, rx, ry, m, rho, p, phase, p_int):
+    """Axisymmetric runs, the ring form of the pressure force (below): one pair's share of
+    sum_b V_b (r_b - r_a) p~_ab grad_a W_ab (r_b - r_a = -rx; p~ and p_int as in hu_adams)."""
+    pab = (rho[b] * p[a] + rho[a] * p[b]) / (rho[a] + rho[b])
+    if phase[b] != phase[a]:
+        pab += p_int
+    s = -m[b] / rho[b] * rx * pab * f
+    return s * rx, s * ry
+
+
+@njit(inline="always")
+def ring_pressure_wall(a, b, f, rx, ry, rz, dim, x, p, rho, phase, rho0, g, V_wall, rho_wall, wall_own):
+    """The wall pairs' share of the ring form, -V_w (r_w - r_a) p~_aw grad_a W / (rho_a r_a)
+    with the wall pressure of product_wall (a wall particle at r < 0 stands for the ring at
+    |r|: the signed r is the odd extension the sum needs)."""
+    ka = phase[a]
+    vb = rho0[ka] * V_wall[b] / rho_wall[b, ka]
+    if wall_own:
+        pab = max(p[a] - 0.5 * rho[a] * dot_r(g, rx, ry, rz, dim), 0.0)
+    else:
+        pab = 0.5 * (p[a] + p[b])
+    s = vb * rx * pab * f / (rho[a] * x[a, 0])
+    return s * rx, s * ry
+
+
+@njit(inline="always")
+def ring_pressure(a, acc, x, rho, p, rate_u):
+    """Axisymmetric runs: turn the planar pressure force of volume_product into the ring form
+
+        du_a/dt = -(1/(rho_a r_a)) sum_b V_b (r_a + r_b) p~_ab grad_a W_ab + p_a / (rho_a r_a) e_r
+
+    (planar volumes V = m_planar / rho). It is the force conjugate to the continuity equation
+    with its hoop term, drho_a/dt = rho_a sum_b V_b u_ab.grad_a W_ab - rho_a u_r,a / r_a, for a
+    uniform pressure exactly (the ring forces 2 pi r_a m_a a_a of the pair part are
+    antisymmetric per pair, so the axial momentum sum m u_z is conserved), and it reads
+    grad p / rho in the continuum (Garcia-Senz & Relano 2012 differentiate 2 pi r p in the same
+    way). volume_product gives the 2 r_a part of (r_a + r_b); this adds the (r_b - r_a) part
+    and the hoop pressure p_a / (rho_a r_a). A mirror particle enters with its r < 0 (the odd
+    extension of r p, which keeps a uniform pressure in balance next to the axis), so pairs
+    with mirror particles conserve the axial momentum only approximately. The conjugacy holds
+    for the plain hoop divergence u_r / r (continuity's axis_blend = 0): with the blended one
+    its adjoint is p (3s - 1) / (rho r), not p / (rho r), and the drop at rest went unstable
+    (docs/axisymmetric.md)."""
+    r = x[a, 0]
+    k = 1.0 / (rho[a] * r)
+    rate_u[a, 0] -= k * (acc[0] - p[a])
+    rate_u[a, 1] -= k * acc[1]
+
+
+@njit(inline="always")
 def gravity(a, dim, g, rate_u):
     for d in range(dim):
         rate_u[a, d] += g[d]
@@ -361,6 +416,12 @@ class Momentum(Physics):
             terms.append(PairTerm("wall", "fluid-wall", into=("rate:u",), pair=wall,
                                   args=common + (("g", "wall_own") if multiphase else ("form",))))
         terms.append(PairTerm("gravity", "fluid", finish=gravity, writes=("rate:u",), args=("g",)))
+        if scene.axisymmetric and form == "volume_product" and self.config.axisymmetric_pressure == "ring":
+            terms.append(PairTerm("ring_pressure", "fluid-fluid", pair=ring_pressure_pair, sums=2,
+                                  finish=ring_pressure, writes=("rate:u",), args=("p_int",)))
+            if scene.n_wall:
+                terms.append(PairTerm("ring_pressure_wall", "fluid-wall", pair=ring_pressure_wall,
+                                      into=("rate:u",), args=("g", "wall_own")))
         if scene.axisymmetric and any((p.get("mu") or 0.0) > 0 for p in scene.phases.values()):
             terms.append(PairTerm("hoop_viscosity", "fluid-fluid", pair=radial_velocity_gradient, sums=2,
                                   finish=hoop_viscosity, writes=("rate:u",), args=("mu",)))
