@@ -184,3 +184,29 @@ def test_the_ring_pressure_force_conserves_axial_momentum(form, conserved):
     imbalance = abs(force_z.sum()) / np.abs(force_z).sum()
     assert not np.any(P["mobile"] == GHOST)
     assert (imbalance < 1e-12) if conserved else (imbalance > 1e-5), imbalance  # measured 4e-17 / 2e-4
+
+
+def test_a_checkpoint_brings_back_which_particle_each_mirror_copies(tmp_path):
+    """After a reorder the mirror rows copy other rows than at setup; a restored run must
+    refresh them from the same originals (without the axis state in the checkpoint a fresh
+    simulation keeps its setup's indices and its reflection count 0)."""
+    from sphkit import checkpoint
+    raw = axi_box()
+    sim = Simulation(case_from(raw))
+    sim.setup()
+    P = sim.particles
+    real = P["mobile"] == 1
+    rng = np.random.default_rng(5)
+    P["x"][real] += 0.3 * sim.dx * rng.uniform(-1, 1, (int(real.sum()), 2))
+    P["x"][real, 0] = np.abs(P["x"][real, 0])
+    sim.reorder()
+    sim.axis.reflections = 3
+    checkpoint.save(tmp_path / "c.pkl", sim, "case", {})
+    fresh = Simulation(case_from(raw))
+    fresh.setup()
+    assert not np.array_equal(fresh.axis.orig, sim.axis.orig)  # what the checkpoint must carry
+    checkpoint.restore(fresh, checkpoint.load(tmp_path / "c.pkl", "case"))
+    assert np.array_equal(fresh.axis.orig, sim.axis.orig) and fresh.axis.first == sim.axis.first
+    assert fresh.axis.reflections == 3
+    fresh.axis.refresh(fresh.particles)
+    assert np.array_equal(fresh.particles["x"], P["x"])

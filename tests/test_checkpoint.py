@@ -20,8 +20,14 @@ SETS = ["--set", "resolution.nx=16", "--set", "time.t_end=2e-5", "--set", "outpu
         "--set", "output.pictures=0", "--set", "output.snapshots=4"]
 
 
-def sphkit(*args) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, "-m", "sphkit.cli", "run", CASE, "--quiet", *args, *SETS],
+#: an axisymmetric run: its mirror particles and their bookkeeping must come back as they were
+AXI_CASE = str(CASES / "drop_at_rest_axisymmetric.yaml")
+AXI_SETS = ["--set", "resolution.nx=10", "--set", "time.t_end=1.2e-5", "--set", "output.checkpoint_every=25",
+            "--set", "resolution.neighbor_skin=0.02", "--set", "output.pictures=0", "--set", "output.snapshots=4"]
+
+
+def sphkit(*args, case: str = CASE, sets: list[str] = SETS) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-m", "sphkit.cli", "run", case, "--quiet", *args, *sets],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
@@ -49,7 +55,8 @@ def uninterrupted(tmp_path_factory):
     return out
 
 
-def kill_and_resume(uninterrupted, tmp_path, kills: int, seed: int) -> list[int]:
+def kill_and_resume(uninterrupted, tmp_path, kills: int, seed: int, case: str = CASE,
+                    sets: list[str] = SETS) -> list[int]:
     """Kill runs with SIGKILL at random moments after their first checkpoint, resume each, and
     compare with the uninterrupted run; returns the checkpoint steps they resumed from."""
     reference = final_state(uninterrupted)
@@ -60,7 +67,7 @@ def kill_and_resume(uninterrupted, tmp_path, kills: int, seed: int) -> list[int]
         if len(resumed_from) == kills:
             break
         out = tmp_path / f"killed{k}"
-        p = sphkit("--out", str(out))
+        p = sphkit("--out", str(out), case=case, sets=sets)
         t0 = time.time()
         while checkpoint_step(out) is None and p.poll() is None and time.time() - t0 < 120:
             time.sleep(0.05)
@@ -74,7 +81,7 @@ def kill_and_resume(uninterrupted, tmp_path, kills: int, seed: int) -> list[int]
         with h5py.File(out / "result.h5") as f:  # readable after the kill, every snapshot whole
             for g in f["snapshots"].values():
                 assert {"x", "u", "rho"} <= set(g) and g["x"].shape[0] == g.attrs["n"]
-        r = sphkit("--resume", str(out))
+        r = sphkit("--resume", str(out), case=case, sets=sets)
         assert r.wait(timeout=300) == 0, r.stderr.read()
         state = final_state(out)
         assert state["step"] == reference["step"] and state["n_snapshots"] == reference["n_snapshots"]
@@ -92,6 +99,18 @@ def test_killed_runs_resume_to_the_same_final_state(uninterrupted, tmp_path):
     (x, u, rho, m, p), step count and summary metrics equal the uninterrupted run's."""
     steps = kill_and_resume(uninterrupted, tmp_path, kills=1, seed=12)
     assert len(steps) == 1 and 0 < steps[0] < json.loads((uninterrupted / "summary.json").read_text())["steps"]
+
+
+@pytest.mark.slow
+def test_a_killed_axisymmetric_run_resumes_to_the_same_final_state(tmp_path):
+    """End to end, with mirror particles (15 s). The checkpoint's axis state is checked
+    directly in test_axisymmetric.py; this run also passed before it was saved, because the
+    next step re-selects mirrors that cover the wrong particles."""
+    whole = tmp_path / "whole"
+    p = sphkit("--out", str(whole), case=AXI_CASE, sets=AXI_SETS)
+    assert p.wait(timeout=300) == 0, p.stderr.read()
+    steps = kill_and_resume(whole, tmp_path, kills=1, seed=7, case=AXI_CASE, sets=AXI_SETS)
+    assert len(steps) == 1 and steps[0] > 0
 
 
 @pytest.mark.slow

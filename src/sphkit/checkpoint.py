@@ -56,6 +56,8 @@ def save(path: Path, sim, case_json: str, driver: dict) -> None:
         "arrays": {k: np.array(v) for k, v in P.arrays.items()},
         "physics": {name: physics_state(phys) for name, phys in sim.physics.items()},
         "driver": driver,
+        # axisymmetric runs: which original each mirror row copies, and the reflection count
+        "axis": dict(vars(sim.axis)) if sim.axis is not None else None,
     }
     path = Path(path)
     tmp = path.with_name(path.name + ".tmp")
@@ -104,4 +106,6 @@ def restore(sim, state: dict) -> None:
         setattr(sim, key, value)
     for name, values in state["physics"].items():
         vars(sim.physics[name]).update(values)
+    if sim.axis is not None and state.get("axis") is not None:
+        vars(sim.axis).update(state["axis"])
     sim.nbrs.invalidate()
