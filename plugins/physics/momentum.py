@@ -398,6 +398,8 @@ class Momentum(Physics):
         note = f"pressure/viscous form: {form}"
         if form in ("hu_adams", "volume_product") and scene.n_wall:
             note += f"; wall pressure: {self.config.wall_pressure}"
+        if form == "volume_product" and scene.axisymmetric:
+            note += f"; axisymmetric pressure force: {self.config.axisymmetric_pressure}"
         notes = [note]
         if form in ("hu_adams", "volume_product"):
             p_int, why = self.interface_pressure(scene)
