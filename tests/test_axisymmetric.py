@@ -158,6 +158,19 @@ def test_the_jump_check_fails_without_the_azimuthal_curvature(tmp_path):
     assert off["pressure_jump"]["error"] > 0.40
 
 
+def jittered(raw: dict, amplitude: float, seed: int) -> Simulation:
+    """A set-up simulation whose real particles are moved by up to amplitude dx (kept at r > 0);
+    the caller reorders it (which selects the mirror particles again)."""
+    sim = Simulation(case_from(raw))
+    sim.setup()
+    P = sim.particles
+    real = P["mobile"] == 1
+    rng = np.random.default_rng(seed)
+    P["x"][real] += amplitude * sim.dx * rng.uniform(-1, 1, (int(real.sum()), 2))
+    P["x"][real, 0] = np.abs(P["x"][real, 0])
+    return sim
+
+
 @pytest.mark.parametrize("form, conserved", [("ring", True), ("planar", False)])
 def test_the_ring_pressure_force_conserves_axial_momentum(form, conserved):
     """The ring form's pair forces 2 pi r_a m_a a_a are antisymmetric per pair, so sum m u_z
@@ -169,21 +182,17 @@ def test_the_ring_pressure_force_conserves_axial_momentum(form, conserved):
     raw["phases"]["liquid"]["mu"] = 0.0
     # a hollow cylinder, r from 1.5e-5 (beyond the mirror particles' reach), no wall: fluid pairs only
     raw["bodies"] = [{"shape": "box", "lo": [1.5e-5, -5e-5], "hi": [5e-5, 5e-5], "phase": "liquid"}]
-    sim = Simulation(case_from(raw))
-    sim.setup()
+    sim = jittered(raw, 0.2, seed=3)
     P = sim.particles
     real = P["mobile"] == 1
-    rng = np.random.default_rng(3)
-    P["x"][real] += 0.2 * sim.dx * rng.uniform(-1, 1, (int(real.sum()), 2))
-    P["x"][real, 0] = np.abs(P["x"][real, 0])
-    P["rho"][real] *= 1.0 + 0.01 * rng.uniform(-1, 1, int(real.sum()))
+    P["rho"][real] *= 1.0 + 0.01 * np.random.default_rng(4).uniform(-1, 1, int(real.sum()))
     sim.reorder()
     sim.evaluate()
     real = P["mobile"] == 1
     force_z = P["m"][real] * P.rate("u")[real, 1]
     imbalance = abs(force_z.sum()) / np.abs(force_z).sum()
     assert not np.any(P["mobile"] == GHOST)
-    assert (imbalance < 1e-12) if conserved else (imbalance > 1e-5), imbalance  # measured 4e-17 / 2e-4
+    assert (imbalance < 1e-12) if conserved else (imbalance > 1e-5), imbalance  # measured 3e-17 / 1.1e-4
 
 
 def test_a_checkpoint_brings_back_which_particle_each_mirror_copies(tmp_path):
@@ -192,13 +201,8 @@ def test_a_checkpoint_brings_back_which_particle_each_mirror_copies(tmp_path):
     simulation keeps its setup's indices and its reflection count 0)."""
     from sphkit import checkpoint
     raw = axi_box()
-    sim = Simulation(case_from(raw))
-    sim.setup()
+    sim = jittered(raw, 0.3, seed=5)
     P = sim.particles
-    real = P["mobile"] == 1
-    rng = np.random.default_rng(5)
-    P["x"][real] += 0.3 * sim.dx * rng.uniform(-1, 1, (int(real.sum()), 2))
-    P["x"][real, 0] = np.abs(P["x"][real, 0])
     sim.reorder()
     sim.axis.reflections = 3
     checkpoint.save(tmp_path / "c.pkl", sim, "case", {})

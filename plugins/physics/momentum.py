@@ -130,12 +130,30 @@ def single_phase_wall(a, b, r, f, rx, ry, rz, dim, h, u, u_bc, m, rho, p, phase,
 
 
 @njit(inline="always")
-def interface_pair(a, b, ka, kb, r, rx, ry, rz, dim, h, u, rho, p, mu, c, alpha, eta2, p_int):
-    """What the multiphase forms share: the inter-particle pressure p~ = (rho_b p_a + rho_a p_b)
-    /(rho_a + rho_b) (plus p_int between phases), Monaghan's Pi_ab and the harmonic viscosity."""
+def pair_pressure(a, b, ka, kb, rho, p, p_int):
+    """The multiphase forms' inter-particle pressure p~ = (rho_b p_a + rho_a p_b)/(rho_a + rho_b),
+    plus p_int between phases."""
     pab = (rho[b] * p[a] + rho[a] * p[b]) / (rho[a] + rho[b])
     if kb != ka:
         pab += p_int
+    return pab
+
+
+@njit(inline="always")
+def wall_pair_pressure(a, b, rx, ry, rz, dim, rho, p, g, wall_own):
+    """The multiphase forms' pressure next to a wall particle: a's own carried hydrostatically
+    to the wall (p_w = p_a + rho_a g.(x_w - x_a), x_w - x_a = -r_ab; never pulls), or the
+    mean with the wall's Adami pressure."""
+    if wall_own:
+        return max(p[a] - 0.5 * rho[a] * dot_r(g, rx, ry, rz, dim), 0.0)
+    return 0.5 * (p[a] + p[b])
+
+
+@njit(inline="always")
+def interface_pair(a, b, ka, kb, r, rx, ry, rz, dim, h, u, rho, p, mu, c, alpha, eta2, p_int):
+    """What the multiphase forms share: the inter-particle pressure p~ (pair_pressure),
+    Monaghan's Pi_ab and the harmonic viscosity."""
+    pab = pair_pressure(a, b, ka, kb, rho, p, p_int)
     udotr = dot_diff(u, a, b, rx, ry, rz, dim)
     pi_ab = artificial_viscosity(udotr, 1.0 / (r * r + eta2), alpha, h, 0.5 * (c[ka] + c[kb]),
                                  0.5 * (rho[a] + rho[b]))
@@ -201,10 +219,7 @@ def product_wall(a, b, r, f, rx, ry, rz, dim, h, u, u_bc, m, rho, p, phase, mu, 
     rho_w = rho_wall[b, ka]
     m_w = rho0[ka] * V_wall[b]
     vb = m_w / rho_w
-    if wall_own:
-        pab = max(p[a] - 0.5 * rho[a] * dot_r(g, rx, ry, rz, dim), 0.0)
-    else:
-        pab = 0.5 * (p[a] + p[b])
+    pab = wall_pair_pressure(a, b, rx, ry, rz, dim, rho, p, g, wall_own)
     udotr = dot_diff(u, a, b, rx, ry, rz, dim)
     pi_ab = artificial_viscosity(udotr, 1.0 / (r * r + eta2), alpha, h, c[ka], 0.5 * (rho[a] + rho_w))
     vv = 2.0 * vb / rho[a]
@@ -223,10 +238,7 @@ def hu_adams_wall(a, b, r, f, rx, ry, rz, dim, h, u, u_bc, m, rho, p, phase, mu,
     va = m[a] / rho[a]
     vb = m_w / rho_w
     vv = va * va + vb * vb
-    if wall_own:  # p_w = p_a + rho_a g.(x_w - x_a), x_w - x_a = -r_ab; never pulls
-        pab = max(p[a] - 0.5 * rho[a] * dot_r(g, rx, ry, rz, dim), 0.0)
-    else:
-        pab = 0.5 * (p[a] + p[b])
+    pab = wall_pair_pressure(a, b, rx, ry, rz, dim, rho, p, g, wall_own)
     udotr = dot_diff(u, a, b, rx, ry, rz, dim)
     pi_ab = artificial_viscosity(udotr, 1.0 / (r * r + eta2), alpha, h, c[ka], 0.5 * (rho[a] + rho_w))
     fp = -(vv / m[a] * pab + m_w * pi_ab) * f
@@ -237,9 +249,7 @@ def hu_adams_wall(a, b, r, f, rx, ry, rz, dim, h, u, u_bc, m, rho, p, phase, mu,
 def ring_pressure_pair(a, b, r, f, rx, ry, m, rho, p, phase, p_int):
     """Axisymmetric runs, the ring form of the pressure force (below): one pair's share of
     sum_b V_b (r_b - r_a) p~_ab grad_a W_ab (r_b - r_a = -rx; p~ and p_int as in hu_adams)."""
-    pab = (rho[b] * p[a] + rho[a] * p[b]) / (rho[a] + rho[b])
-    if phase[b] != phase[a]:
-        pab += p_int
+    pab = pair_pressure(a, b, phase[a], phase[b], rho, p, p_int)
     s = -m[b] / rho[b] * rx * pab * f
     return s * rx, s * ry
 
@@ -251,10 +261,7 @@ def ring_pressure_wall(a, b, f, rx, ry, rz, dim, x, p, rho, phase, rho0, g, V_wa
     |r|: the signed r is the odd extension the sum needs)."""
     ka = phase[a]
     vb = rho0[ka] * V_wall[b] / rho_wall[b, ka]
-    if wall_own:
-        pab = max(p[a] - 0.5 * rho[a] * dot_r(g, rx, ry, rz, dim), 0.0)
-    else:
-        pab = 0.5 * (p[a] + p[b])
+    pab = wall_pair_pressure(a, b, rx, ry, rz, dim, rho, p, g, wall_own)
     s = vb * rx * pab * f / (rho[a] * x[a, 0])
     return s * rx, s * ry
 
