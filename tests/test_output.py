@@ -45,6 +45,54 @@ def test_xdmf_sidecar_points_at_the_datasets(run_dir):
             assert item.split(":", 1)[1] in f
 
 
+def _tuples(item, f):
+    """(tuples, components) a reader gets from an attribute's DataItem, hyperslabs resolved."""
+    if item.get("ItemType") == "HyperSlab":
+        start, stride, count = (list(map(int, r)) for r in
+                                zip(*[iter(item.find("DataItem").text.split())] * 2))
+        source = item.findall("DataItem")[1].text.split(":", 1)[1]
+        data = f[source][start[0]::stride[0], start[1]::stride[1]][:count[0], :count[1]]
+    else:
+        data = f[item.text.split(":", 1)[1]][()]
+    assert [int(d) for d in item.get("Dimensions").split()] == list(data.shape)
+    return data.shape[0], (data.shape[1] if data.ndim > 1 else 1), data
+
+
+def test_xdmf_attributes_have_one_tuple_per_particle(tmp_path):
+    """Every attribute reads as one tuple per particle: a 2D vector as a Vector, a per-phase
+    table (rho_wall, 2 columns in 2D like a vector) as one Scalar per column. Fails with the
+    "Matrix" attributes written before December 2026, which ParaView's XDMF reader took as one
+    tuple of n*k values (checked with VTK 9.7's vtkXdmfReader: u read as 1 tuple of 520)."""
+    import numpy as np
+
+    from sphkit.output.hdf5 import ResultFile
+    from sphkit.output.xdmf import write_xdmf
+    from sphkit.particles import CORE_FIELDS, Field, Particles
+
+    n = 5
+    P = Particles(2, n, list(CORE_FIELDS) + [Field("rho_wall", components=2)])
+    P["u"][:] = np.arange(2 * n).reshape(n, 2)
+    P["rho_wall"][:] = 100 + np.arange(2 * n).reshape(n, 2)
+    P["id"][:] = np.arange(n)
+    P["mobile"][:] = 1
+    result = ResultFile(tmp_path / "result.h5", "{}", None)
+    result.write(P, 0.0, 0)
+    write_xdmf(tmp_path / "result.xdmf", "result.h5", result.snapshots, 2)
+    grid = ET.parse(tmp_path / "result.xdmf").getroot().find(".//Grid[@GridType='Uniform']")
+    attrs = {a.get("Name"): a for a in grid.iter("Attribute")}
+    with h5py.File(tmp_path / "result.h5") as f:
+        for name, a in attrs.items():
+            tuples, comps, data = _tuples(a.find("DataItem"), f)
+            assert tuples == n, name
+            assert a.get("AttributeType") in ("Scalar", "Vector"), name
+            assert comps == (2 if a.get("AttributeType") == "Vector" else 1), name
+        assert attrs["u"].get("AttributeType") == "Vector"
+        assert "rho_wall" not in attrs
+        for k in range(2):
+            assert _tuples(attrs[f"rho_wall_{k}"].find("DataItem"), f)[2].ravel() == pytest.approx(
+                P["rho_wall"][:, k])
+
+
 def test_summary_contract(run_dir):
     s = json.loads((run_dir / "summary.json").read_text())
     for key in ("case", "particles", "steps", "wall_s", "compile_s", "time_per_plugin_s", "metrics"):

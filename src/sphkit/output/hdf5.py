@@ -28,6 +28,7 @@ class ResultFile:
     def __init__(self, path: Path, case_json: str, fields: list[str] | None, phase_names: list[str] = ()):
         self.path = Path(path)
         self.fields = fields
+        #: (group, t, step, {field: (shape, dtype, is a spatial vector)}) for the XDMF sidecar
         self.snapshots: list[tuple[str, float, int, dict[str, tuple]]] = []
         with h5py.File(self.path, "w") as f:
             f.attrs["case"] = case_json
@@ -48,7 +49,7 @@ class ResultFile:
                 if "step" not in g.attrs or "x" not in g or int(g.attrs["step"]) > upto_step:
                     del f["snapshots"][name]
                     continue
-                shapes = {k: (g[k].shape, g[k].dtype) for k in g}
+                shapes = {k: (g[k].shape, g[k].dtype, bool(g[k].attrs.get("vector", k == "u"))) for k in g}
                 self.snapshots.append((name, float(g.attrs["time"]), int(g.attrs["step"]), shapes))
         return self
 
@@ -66,8 +67,10 @@ class ResultFile:
             for key, arr in particles.arrays.items():
                 if self.fields is not None and key not in self.fields and key not in ("x", "id", "phase"):
                     continue
-                g.create_dataset(key, data=arr[order], compression="gzip", compression_opts=1)
-                shapes[key] = ((order.size,) + arr.shape[1:], arr.dtype)
+                data = g.create_dataset(key, data=arr[order], compression="gzip", compression_opts=1)
+                vector = particles.fields[key].components == "dim" if key in particles.fields else False
+                data.attrs["vector"] = vector  # a spatial vector (the XDMF sidecar's Vector attributes)
+                shapes[key] = ((order.size,) + arr.shape[1:], arr.dtype, vector)
         self.snapshots.append((name, t, step, shapes))
         return name
 
