@@ -73,6 +73,51 @@ def test_conduction_has_the_cylindrical_laplacian():
     assert np.max(np.abs(rel - 1.0)) < 0.03
 
 
+def test_vapour_diffusion_has_the_cylindrical_laplacian():
+    """Y = 0.01 + A r^2 in a gas that carries vapour: dY/dt = 4 D A (the planar sums alone give
+    2 D A, so without the hoop term this test reads 50 % low)."""
+    raw = axi_box()
+    raw["phases"] = {"gas": {"rho0": 1.2, "mu": 1.8e-5, "sound_speed": 10.0, "p_background": 100.0,
+                             "D_vapour": 2e-5}}
+    raw["bodies"][0].update(phase="gas", fields={"Y": "0.01 + 1e8*x*x"})
+    sim = started(raw)
+    assert "species" in {p.name for p in sim.plan.physics}
+    P = sim.particles
+    x = P["x"]
+    inner = (P["mobile"] == 1) & (x[:, 0] < 3e-5) & (np.abs(x[:, 1]) < 4e-5)
+    rel = P.rate("Y")[inner] / (4 * 1e8 * 2e-5)
+    assert np.max(np.abs(rel - 1.0)) < 0.03
+
+
+def test_a_vapour_cloud_spreads_as_a_sphere_not_a_cylinder(tmp_path):
+    """A Gaussian vapour cloud on the axis, Y = exp(-(r^2 + z^2)/s0^2), in gas at rest, to
+    4 D t = s0^2: the 3D solution (s0^2/(s0^2 + 4 D t))^(3/2) exp(-rho^2/(s0^2 + 4 D t)); a
+    cylinder's (exponent 1, what the planar sums alone model) is the plausible wrong answer.
+    rms over the cloud (rho^2 < 4 (s0^2 + 4 D t)), measured: 1.2e-2 / 2.7e-3 / 4.6e-4 at 10 / 20 /
+    40 particles across r in [0, 5 s0] (the cylinder's law 4.4e-2 / 5.0e-2 / 5.2e-2 away); the test
+    runs 20."""
+    D, s0 = 2e-5, 1e-5
+    t = s0 * s0 / (4 * D)
+    raw = axi_box(time={"t_end": t})
+    raw["phases"] = {"gas": {"rho0": 1.2, "mu": 1.8e-5, "sound_speed": 10.0, "p_background": 100.0,
+                             "D_vapour": D}}
+    raw["bodies"][0].update(phase="gas", fields={"Y": f"exp(-(x*x + y*y)/{s0 * s0!r})"})
+    sim = run_raw(raw, tmp_path / "out").sim
+    P = sim.particles
+    fluid = P["mobile"] == 1
+    x, Y = P["x"][fluid], P["Y"][fluid]
+    assert sim.t == pytest.approx(t, rel=1e-9)
+    s2 = s0 * s0 + 4 * D * t
+    rho2 = x[:, 0] ** 2 + x[:, 1] ** 2
+    cloud = rho2 < 4 * s2  # the cloud, not the far field where every law reads 0
+    def law(exponent):
+        return (s0 * s0 / s2) ** exponent * np.exp(-rho2[cloud] / s2)
+    sphere = np.sqrt(np.mean((Y[cloud] - law(1.5)) ** 2))
+    cylinder = np.sqrt(np.mean((Y[cloud] - law(1.0)) ** 2))
+    print(f"rms error against the sphere's law {sphere:.2e}, the cylinder's {cylinder:.2e}")
+    assert sphere < 0.01 and cylinder > 4 * sphere
+
+
 def test_ring_masses_planar_masses_and_mirror_particles():
     sim = started(axi_box(bodies=[{"shape": "box", "lo": [0.0, -5e-5], "hi": [5e-5, 5e-5], "phase": "liquid",
                                    "velocity": ["G*x", "-2*G*y"]},

@@ -26,7 +26,7 @@ from numba import njit
 from pydantic import Field as F
 
 from sphkit.api import Field, PairTerm, PhaseProperty, Physics, PluginConfig, hookimpl, w_self
-from sphkit.operators import dot_diff, dot_r
+from sphkit.operators import dot_diff, dot_r, radial_derivative
 
 
 #: automatic background pressure with several fluid phases, in units of rho_heavy U_ref^2
@@ -142,7 +142,7 @@ def delta_sph(a, b, r, f, rx, ry, rz, dim, m, rho, phase, c, rho0, delta, eta2, 
 @njit(inline="always")
 def radial_gradient_u_r(a, b, f, rx, m, rho, u):
     """du_r/dr at a: sum_b V_b (u_r,b - u_r,a) dW_ab/dr_a (mirror particles included)."""
-    return m[b] / rho[b] * f * rx * (u[b, 0] - u[a, 0])
+    return radial_derivative(m[b] / rho[b], f, rx, u[b, 0] - u[a, 0])
 
 
 @njit(inline="always")

@@ -23,7 +23,7 @@ from pydantic import Field as F
 from numba import njit
 
 from sphkit.api import Field, PairTerm, PhaseProperty, Physics, PluginConfig, hookimpl
-from sphkit.operators import MEANS, diffusion_flux, pair_coefficient
+from sphkit.operators import MEANS, diffusion_flux, pair_coefficient, radial_derivative
 
 
 class HeatConfig(PluginConfig):
@@ -80,7 +80,7 @@ def wall_conduction(a, b, r, f, rho, phase, T, T_couples, rho0, V_wall, rho_wall
 @njit(inline="always")
 def radial_temperature_gradient(a, b, f, rx, m, rho, T):
     """dT/dr at a: sum_b V_b (T_b - T_a) dW_ab/dr_a (fluid neighbours, mirror particles included)."""
-    return m[b] / rho[b] * f * rx * (T[b] - T[a])
+    return radial_derivative(m[b] / rho[b], f, rx, T[b] - T[a])
 
 
 @njit(inline="always")

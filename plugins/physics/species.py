@@ -7,6 +7,7 @@ the gas); particles of a phase without one (the liquid) hold their Y, which the 
 physics sets to the saturation value Y_s(T) at the interface: a gas-liquid pair then uses
 2 rho_g D_g (a Dirichlet interface value, as in the seed's evaporation flux). Walls are
 impermeable to vapour: the term runs over fluid pairs only. dt limit 0.1 h^2 / D_max.
+Axisymmetric runs add the hoop part of the Laplacian, D_a (1/r) dY/dr, as heat does for T.
 """
 from __future__ import annotations
 
@@ -16,7 +17,7 @@ from pydantic import Field as F
 from numba import njit
 
 from sphkit.api import Field, PairTerm, PhaseProperty, Physics, PluginConfig, hookimpl
-from sphkit.operators import diffusion_flux
+from sphkit.operators import diffusion_flux, radial_derivative
 
 
 @njit(inline="always")
@@ -32,6 +33,23 @@ def vapour_diffusion(a, b, r, f, m, rho, phase, Y, D, eta2):
     return diffusion_flux(m[b] / rho[b], rho[a], kab, f, r, eta2, Y[a] - Y[b])
 
 
+@njit(inline="always")
+def radial_vapour_gradient(a, b, f, rx, m, rho, Y):
+    """dY/dr at a over fluid neighbours (the liquid's Y is the interface value; mirrors included)."""
+    return radial_derivative(m[b] / rho[b], f, rx, Y[b] - Y[a])
+
+
+@njit(inline="always")
+def hoop_diffusion(a, acc, x, phase, D, rate_Y):
+    """Axisymmetric runs: D_a (1/r) dY/dr, the part of the cylindrical Laplacian the planar
+    sums miss. On the first column the mirrored Y makes dY/dr ~ r d2Y/dr2, so the quotient
+    tends to its limit on the axis. A phase without D (the liquid) holds its Y."""
+    da = D[phase[a]]
+    if da == 0.0:
+        return
+    rate_Y[a] += da * acc[0] / x[a, 0]
+
+
 class SpeciesConfig(PluginConfig):
     eta: float = F(0.01, gt=0.0, le=0.1, description="regulariser eta / h^2")
 
@@ -39,6 +57,7 @@ class SpeciesConfig(PluginConfig):
 class Species(Physics):
     name = "species"
     stage = "species"
+    axisymmetric = True
     summary = "vapour mass-fraction diffusion in the gas; impermeable walls"
     Config = SpeciesConfig
     phase_properties = {
@@ -77,8 +96,12 @@ class Species(Physics):
         self.D_max = float(self.D.max())
 
     def pair_terms(self, scene):
-        return [PairTerm("diffusion", "fluid-fluid", pair=vapour_diffusion, into=("rate:Y",),
-                         args=("D", "eta2"))]
+        terms = [PairTerm("diffusion", "fluid-fluid", pair=vapour_diffusion, into=("rate:Y",),
+                          args=("D", "eta2"))]
+        if scene.axisymmetric:
+            terms.append(PairTerm("hoop_diffusion", "fluid-fluid", pair=radial_vapour_gradient, sums=1,
+                                  finish=hoop_diffusion, writes=("rate:Y",), args=("D",)))
+        return terms
 
     def pair_args(self, sim):
         return {"D": self.D, "eta2": self.config.eta * sim.h ** 2}

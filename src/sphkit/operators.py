@@ -40,6 +40,13 @@ def diffusion_flux(vb: float, rho_a: float, kab: float, f: float, r: float, eta2
 
 
 @njit(inline="always")
+def radial_derivative(vb: float, f: float, rx: float, dphi: float) -> float:
+    """V_b (phi_b - phi_a) dW_ab/dr_a: one pair of d phi/dr, the radial derivative the
+    axisymmetric hoop terms divide by r (with the mirror particles the sum is complete at the axis)."""
+    return vb * f * rx * dphi
+
+
+@njit(inline="always")
 def dot_diff(v, a, b, rx, ry, rz, dim):
     """(v_a - v_b) . r_ab for a vector field v of shape (n, dim)."""
     s = (v[a, 0] - v[b, 0]) * rx
