@@ -259,3 +259,33 @@ def test_a_checkpoint_brings_back_which_particle_each_mirror_copies(tmp_path):
     assert fresh.axis.reflections == 3
     fresh.axis.refresh(fresh.particles)
     assert np.array_equal(fresh.particles["x"], P["x"])
+
+
+def test_an_evaporating_sphere_conserves_its_ring_masses(tmp_path):
+    """cases/static_drop_axisymmetric.yaml (n-heptane sphere in nitrogen, vaporization, split and
+    merge, the outlet) at 4 particles per r_0 for 0.1 ms: the transfer moves ring mass from liquid
+    to gas to round-off (a mirror particle's mass refreshed with the planar masses it gives: with
+    the mirrors' mass one step behind, 7e-5 of the transfer was unbalanced); splits and merges
+    conserve mass and momentum; no particle crosses the axis; m/m_r is read with the planar mass
+    (a ring mass grows with r, and read alone it would split every ring far from the axis)."""
+    res = run_case_file("static_drop_axisymmetric.yaml", tmp_path, "resolution.nx=12",
+                        "time.t_end=1.0e-4", "output.snapshots=1")
+    assert res.summary["status"] == "completed"
+    m = res.metrics
+    assert m["mass_conservation"]["value"] < 1e-12
+    assert m["split_merge_mass_change"]["value"] < 1e-12
+    assert m["split_merge_momentum_change"]["value"] < 1e-12
+    assert res.summary["axis_reflections"] == 0
+    assert 0.0 < m["evaporated_fraction"]["value"] < 0.05
+    assert m["mass_ratio_max_liquid"]["value"] < 1.5 and m["mass_ratio_min_liquid"]["value"] > 0.4
+
+
+def test_the_sphere_law_tends_to_the_d2_law_and_has_the_finite_domain_rate():
+    """The probe's sphere law: r_s^2 = r_0^2 - 2 K t as r_L -> infinity, and at r_L = 2.5 r_0 the
+    rate d s/d(2Kt/r_0^2) = -1/(1 - (r_0/r_L) s^(1/2)) at s = 1 (finite differences)."""
+    from sphkit_plugins.probes.static_drop import law_s, sphere_lhs
+
+    assert law_s(np.array([0.3]), 1e9, sphere_lhs)[0] == pytest.approx(0.7, abs=1e-8)
+    eps = 1e-6
+    slope = (law_s(np.array([eps]), 2.5, sphere_lhs)[0] - 1.0) / eps
+    assert slope == pytest.approx(-1.0 / (1.0 - 1.0 / 2.5), rel=1e-4)

@@ -17,6 +17,10 @@
 * ``outflow``: fluid particles that leave the domain across a non-periodic side are removed
   (the Stefan flow and an evaporating drop's vapour push gas out of the domain). The mass they
   carry is counted, so mass accounting stays exact: summary metric ``outflow_mass``.
+
+Axisymmetric runs: the region's expression reads x = r, y = z (``x**2 + y**2 > r_L**2`` is a
+sphere); the axis r = 0 is not an outflow side (no particle crosses it); the held values reach
+the mirror particles when they are refreshed from their originals.
 """
 from __future__ import annotations
 
@@ -100,6 +104,7 @@ class OpenBoundary(Physics):
     stage = "topology"
     summary = "a region holding given field values (reservoir) and an outflow through the domain's sides"
     Config = OpenBoundaryConfig
+    axisymmetric = True
 
     def fields(self, scene):
         return [Field(name, doc=f"held at {value:g} in the reservoir region") for name, value in self.config.hold.items()]
@@ -191,7 +196,9 @@ class OpenBoundary(Physics):
             x = P["x"]
             out = np.zeros(P.n, bool)
             for a in self.open_axes:
-                out |= (x[:, a] < self.lo[a]) | (x[:, a] >= self.hi[a])
+                if not (a == 0 and sim.scene.axisymmetric):  # the axis is not a side
+                    out |= x[:, a] < self.lo[a]
+                out |= x[:, a] >= self.hi[a]
             out &= P["mobile"] == 1
             if out.any():
                 self.removed += int(out.sum())

@@ -17,6 +17,12 @@ term: dY_g/dt = (diffusive flux)/m_g is exactly what vapour arriving at rate dm_
 
 dt limit: no particle may lose more than `mass_cfl` of its mass in a step (so no mass goes
 negative, whatever the physical time step).
+
+Axisymmetric runs: the pair value is computed from the planar masses the pair terms read, and
+a ring pair exchanges it times 2 pi (|r_a| + |r_b|)/2, the circumference at the pair's mean
+radius: the same number whichever particle gathers it (a pair with a mirror particle and the
+mirror pair at its original give it too), so the ring masses' liquid + gas total is conserved
+to round-off; the density and latent-heat rates divide by the particle's own ring mass.
 """
 from __future__ import annotations
 
@@ -135,9 +141,34 @@ def vaporization_latent(a, b, r, f, m, rho, phase, Y, T, cp, role, D_v, y_cap, e
     return 0.0, 0.0, 0.0
 
 
+@njit(inline="always")
+def ring_share(a, b, x):
+    """(2 pi r_mean of the pair, r_mean / r_a): a planar pair rate in ring units, and the
+    factor that turns a planar rate per planar mass of a into the ring one."""
+    ra, rb = abs(x[a, 0]), abs(x[b, 0])
+    return np.pi * (ra + rb), 0.5 * (ra + rb) / ra
+
+
+@njit(inline="always")
+def vaporization_ring(a, b, r, f, m, rho, phase, Y, x, role, D_v, y_cap, eta2):
+    dm, drho = vaporization(a, b, r, f, m, rho, phase, Y, role, D_v, y_cap, eta2)
+    circumference, share = ring_share(a, b, x)
+    return dm * circumference, drho * share
+
+
+@njit(inline="always")
+def vaporization_latent_ring(a, b, r, f, m, rho, phase, Y, T, x, cp, role, D_v, y_cap, eta2,
+                             T0, inv_dT, p_sat, h_vap):
+    dm, drho, dT = vaporization_latent(a, b, r, f, m, rho, phase, Y, T, cp, role, D_v, y_cap, eta2,
+                                       T0, inv_dT, p_sat, h_vap)
+    circumference, share = ring_share(a, b, x)
+    return dm * circumference, drho * share, dT * share
+
+
 class PhaseChange(Physics):
     name = "phase_change"
     stage = "phase_change"
+    axisymmetric = True
     summary = "vaporization: mass from liquid to gas at Y_s(T), latent heat; the seed's pair term"
     Config = PhaseChangeConfig
     phase_properties = {
@@ -235,13 +266,15 @@ class PhaseChange(Physics):
                           args=("role", "T0", "inv_dT", "p_sat", "h_vap", "p_amb", "M_v", "M_g"))
         set_y = PairTerm("interface_value", "other-phase", pair=gas_side_average, sums=2, finish=interface_value,
                          writes=("Y",), hook="prepare", args=("role", "mirrored"))
+        ring = scene.axisymmetric
         if self.config.latent_heat:
-            transfer = PairTerm("vaporization", "other-phase", pair=vaporization_latent,
+            transfer = PairTerm("vaporization", "other-phase",
+                                pair=vaporization_latent_ring if ring else vaporization_latent,
                                 into=("rate:m", "rate:rho", "rate:T"),
                                 args=("role", "D_v", "y_cap", "eta2", "T0", "inv_dT", "p_sat", "h_vap"))
         else:
-            transfer = PairTerm("vaporization", "other-phase", pair=vaporization, into=("rate:m", "rate:rho"),
-                                args=("role", "D_v", "y_cap", "eta2"))
+            transfer = PairTerm("vaporization", "other-phase", pair=vaporization_ring if ring else vaporization,
+                                into=("rate:m", "rate:rho"), args=("role", "D_v", "y_cap", "eta2"))
         return [set_ys, set_y, transfer]
 
     def pair_args(self, sim):

@@ -16,6 +16,12 @@ goes to heat (T += dKE / (m cp)) when the run has T. Pairing: candidates in orde
 lightest first; each takes its nearest free partner within 2h whose mass keeps the sum
 <= gamma_max m_r; a particle takes part in at most one merge per step.
 
+Axisymmetric runs: m/m_r is read with the planar mass m/(2 pi |r|) and m_r = rho0 dx^2 (a
+ring's mass grows with r at a fixed area, so the ring mass alone would split every particle far
+from the axis); the split separation uses the planar area. Ring masses are what is halved,
+summed and conserved. The mirror particles are taken away during the changes and made again
+after them; a daughter placed across the axis is put back at |r|.
+
 Pair list: after_step is not guaranteed a list at the end-of-step positions (the core updates
 it only when some plugin has after_step passes), so on a step with a candidate this plugin
 calls `sim.nbrs.update(x)` (a no-op check when the list is valid; a rebuild if stale).
@@ -28,7 +34,8 @@ from numba import njit
 from pydantic import Field as F
 from pydantic import model_validator
 
-from sphkit.api import PhaseProperty, Physics, PluginConfig, hookimpl
+from sphkit.api import MIRROR, PhaseProperty, Physics, PluginConfig, hookimpl
+
 from sphkit.kernels import SUPPORT_RADIUS
 
 
@@ -59,7 +66,7 @@ def classify(m, phase, mobile, m_r, gmax, gmin, flag):
     nm = 0
     for i in range(m.size):
         flag[i] = 0
-        if mobile[i] == 0:
+        if mobile[i] != 1:
             continue
         g = m[i] / m_r[phase[i]]
         if g > gmax:
@@ -75,7 +82,7 @@ def classify(m, phase, mobile, m_r, gmax, gmin, flag):
 def ratio_range(m, phase, mobile, m_r, lo, hi):
     """Update the per-phase min and max of m/m_r over the fluid."""
     for i in range(m.size):
-        if mobile[i]:
+        if mobile[i] == 1:
             g = m[i] / m_r[phase[i]]
             k = phase[i]
             lo[k] = min(lo[k], g)
@@ -109,7 +116,7 @@ def pair_merges(order, flag, m, x, phase, mobile, ident, offsets, idx, length, p
         best_r2 = r2max
         for k in range(offsets[a], offsets[a + 1]):
             b = idx[k]
-            if (b == a or taken[b] or flag[b] == 1 or mobile[b] == 0 or phase[b] != phase[a]
+            if (b == a or taken[b] or flag[b] == 1 or mobile[b] != 1 or phase[b] != phase[a]
                     or m[a] + m[b] > m_cap[phase[a]]):
                 continue
             r2 = _sep2(x, a, b, length, periodic)
@@ -266,6 +273,7 @@ class SplitMerge(Physics):
     stage = "topology"
     summary = "split heavy and merge light fluid particles (mass, momentum, energy conserved)"
     Config = SplitMergeConfig
+    axisymmetric = True
     phase_properties = {
         "cp": PhaseProperty(None, "specific heat capacity C_p [J/(kg K)]", ge=0.0),
     }
@@ -304,16 +312,27 @@ class SplitMerge(Physics):
         self.worst = {"mass": 0.0, "momentum": 0.0, "energy": 0.0}
         self._flag = np.zeros(P.n, dtype=np.int8)
 
+    @staticmethod
+    def measured_mass(sim) -> np.ndarray:
+        """The mass m/m_r reads: m, or in an axisymmetric run the planar m / (2 pi |r|)."""
+        P = sim.particles
+        if not sim.scene.axisymmetric:
+            return P["m"]
+        return P["m"] / (2.0 * np.pi * np.maximum(np.abs(P["x"][:, 0]), 1e-300))
+
     def after_step(self, sim):
         P = sim.particles
         if self._flag.size != P.n:
             self._flag = np.zeros(P.n, dtype=np.int8)
         cfg = self.config
-        ns, nm = classify(P["m"], P["phase"], P["mobile"], self.m_r, cfg.gamma_max, cfg.gamma_min,
-                          self._flag)
+        ns, nm = classify(self.measured_mass(sim), P["phase"], P["mobile"], self.m_r, cfg.gamma_max,
+                          cfg.gamma_min, self._flag)
         if ns or nm:
-            self._change(sim, self._flag)
-        ratio_range(P["m"], P["phase"], P["mobile"], self.m_r, self.ratio_lo, self.ratio_hi)
+            real = P["mobile"] != MIRROR
+            flag = self._flag[real].copy()  # the mirrors (flag 0) are the last rows
+            with sim.real_particles() as P:
+                self._change(sim, flag)
+        ratio_range(self.measured_mass(sim), P["phase"], P["mobile"], self.m_r, self.ratio_lo, self.ratio_hi)
         self.n_min = min(self.n_min, int(P.n))
         self.n_max = max(self.n_max, int(P.n))
 
@@ -326,10 +345,11 @@ class SplitMerge(Physics):
         alive = np.ones(P.n, dtype=np.bool_)
         cand = np.flatnonzero(flag == -1)
         n_merge = 0
+        measured = self.measured_mass(sim)
         if cand.size:
-            order = cand[np.lexsort((P["id"][cand], P["m"][cand]))]
+            order = cand[np.lexsort((P["id"][cand], measured[cand]))]
             pairs = np.empty((cand.size, 2), dtype=np.int64)
-            n_merge = pair_merges(order, flag, P["m"], P["x"], P["phase"], P["mobile"], P["id"],
+            n_merge = pair_merges(order, flag, measured, P["x"], P["phase"], P["mobile"], P["id"],
                                   nb.offsets, nb.idx, self.length, self.periodic, self.r_max,
                                   self.m_cap, pairs)
             pairs = pairs[:n_merge]
@@ -341,13 +361,16 @@ class SplitMerge(Physics):
         if splits.size:
             splits = splits[np.argsort(P["id"][splits], kind="stable")]
             disp = np.zeros((splits.size, sim.dim))
-            place_splits(splits, alive, P["x"], P["m"], P["rho"], P["id"], sim.step, nb.offsets,
+            place_splits(splits, alive, P["x"], measured, P["rho"], P["id"], sim.step, nb.offsets,
                          nb.idx, self.length, self.periodic, self.config.separation,
                          self.config.directions, self.r_max, disp)
             P["m"][splits] *= 0.5
             new = {name: P[name][splits].copy() for name in P.arrays if name != "id"}
             shift_rows(P["x"], splits, disp, -1.0, self.lo, self.length, self.periodic)
             shift_rows(new["x"], np.arange(splits.size), disp, 1.0, self.lo, self.length, self.periodic)
+            if sim.scene.axisymmetric:  # a daughter across the axis is put back at |r|
+                P["x"][splits, 0] = np.abs(P["x"][splits, 0])
+                new["x"][:, 0] = np.abs(new["x"][:, 0])
         if n_merge or splits.size:
             sim.resize(alive, new)
             self.splits += int(splits.size)

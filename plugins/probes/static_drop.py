@@ -10,6 +10,14 @@ liquid's own saturated mass fraction (field Y_s of the phase change), rho_g the 
 density inside r_L, rho_l the liquid's reference density. The error is the largest relative
 deviation of (r_s/r_0)^2 from the law while the law is above `until`; `t_until_error` compares
 the time at which the drop reaches `until` with the law's.
+
+Axisymmetric runs: a sphere, whose quasi-steady evaporation rate with the Stefan flow to the
+sphere r_L is 4 pi rho_g D B / (1/r_s - 1/r_L), B = ln((1 - Y_L)/(1 - Y_s)); with
+rho_l 4 pi r_s^2 dr_s/dt = -(that) it integrates to
+
+    s - (2/3) (r_0/r_L) s^(3/2) = 1 - (2/3) (r_0/r_L) - 2 K t / r_0^2,   s = (r_s/r_0)^2,
+
+the d^2-law r_s^2 = r_0^2 - 2 K t as r_L -> infinity. s is (V/V_0)^(2/3) of the ring volumes.
 """
 from __future__ import annotations
 
@@ -37,14 +45,21 @@ def law_lhs(s: np.ndarray, r_L_over_r0: float) -> np.ndarray:
     return s * (2.0 * np.log(r_L_over_r0) - np.log(s) + 1.0)
 
 
-def law_s(tau: np.ndarray, r_L_over_r0: float) -> np.ndarray:
-    """(r_s/r_0)^2 at tau = 4 K t / r_0^2, by bisection (the left side rises with s on (0, 1])."""
+def sphere_lhs(s: np.ndarray, r_L_over_r0: float) -> np.ndarray:
+    """s - (2/3) (r_0/r_L) s^(3/2): the sphere's law (rises with s while r_s < r_L)."""
+    s = np.asarray(s, float)
+    return s - 2.0 / (3.0 * r_L_over_r0) * s ** 1.5
+
+
+def law_s(tau: np.ndarray, r_L_over_r0: float, lhs=law_lhs) -> np.ndarray:
+    """(r_s/r_0)^2 where lhs(s) = lhs(1) - tau (tau = 4 K t / r_0^2 for the cylinder's law,
+    2 K t / r_0^2 for the sphere's), by bisection (the left side rises with s on (0, 1])."""
     tau = np.atleast_1d(np.asarray(tau, float))
-    target = law_lhs(1.0, r_L_over_r0) - tau
+    target = lhs(1.0, r_L_over_r0) - tau
     lo, hi = np.full_like(tau, 1e-12), np.ones_like(tau)
     for _ in range(60):
         mid = 0.5 * (lo + hi)
-        low = law_lhs(mid, r_L_over_r0) < target
+        low = lhs(mid, r_L_over_r0) < target
         lo, hi = np.where(low, mid, lo), np.where(low, hi, mid)
     return np.where(target > 0, 0.5 * (lo + hi), 0.0)
 
@@ -53,14 +68,18 @@ class StaticDrop(Physics):
     name = "static_drop"
     stage = "analysis"
     section = "analysis"
-    summary = "evaporating drop in stagnant gas: (r_s/r_0)^2 against the 2D quasi-steady law"
+    summary = ("evaporating drop in stagnant gas: (r_s/r_0)^2 against the quasi-steady law (2D: a "
+               "cylinder; axisymmetric: a sphere)")
+    axisymmetric = True
     Config = StaticDropConfig
     phase_config = ("liquid", "gas")
     reads = ("Y_s",)
 
     def setup(self, sim):
         if sim.dim != 2:
-            raise ValueError("analysis.static_drop: the reference law is the 2D one (dimension: 2)")
+            raise ValueError("analysis.static_drop: the reference laws are the cylinder's (dimension: 2) "
+                             "and the sphere's (dimension: axisymmetric)")
+        self.sphere = sim.scene.axisymmetric
         c = self.config
         self.kl = self.phase_index(sim, c.liquid, "liquid")
         self.kg = self.phase_index(sim, c.gas, "gas")
@@ -70,7 +89,7 @@ class StaticDrop(Physics):
         if "Y_s" not in sim.particles:
             raise ValueError("analysis.static_drop: needs the phase change's Y_s (physics.phase_change)")
         self.V0 = self._volume(sim)
-        self.r0 = math.sqrt(self.V0 / math.pi)
+        self.r0 = (3.0 * self.V0 / (4.0 * math.pi)) ** (1.0 / 3.0) if self.sphere else math.sqrt(self.V0 / math.pi)
         self.samples: list[tuple[float, float, float, float]] = []
         self._sample(sim)
 
@@ -85,7 +104,9 @@ class StaticDrop(Physics):
         r = np.linalg.norm(P["x"] - np.asarray(self.config.center), axis=1)
         gas = (P["phase"] == self.kg) & (P["mobile"] == 1) & (r < self.config.r_L)
         rho_g = float(np.mean(P["rho"][gas])) if gas.any() else float("nan")
-        self.samples.append((sim.t, self._volume(sim) / self.V0, float(np.mean(P["Y_s"][liq])), rho_g))
+        v = self._volume(sim) / self.V0
+        s = v ** (2.0 / 3.0) if self.sphere else v  # (r_s/r_0)^2
+        self.samples.append((sim.t, s, float(np.mean(P["Y_s"][liq])), rho_g))
 
     def after_step(self, sim):
         self._sample(sim)
@@ -94,7 +115,10 @@ class StaticDrop(Physics):
         t, s, Y_s, rho_g = np.array(self.samples).T
         rho_l = sim.scene.phases[self.config.liquid]["rho0"]
         K = np.nanmean(rho_g) * self.D / rho_l * math.log((1.0 - self.config.Y_L) / (1.0 - Y_s.mean()))
-        ref = law_s(4.0 * K * t / self.r0 ** 2, self.config.r_L / self.r0)
+        if self.sphere:
+            ref = law_s(2.0 * K * t / self.r0 ** 2, self.config.r_L / self.r0, sphere_lhs)
+        else:
+            ref = law_s(4.0 * K * t / self.r0 ** 2, self.config.r_L / self.r0)
         return t, s, ref, K
 
     def series(self):

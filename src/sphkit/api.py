@@ -34,6 +34,7 @@ from pydantic import BaseModel, ConfigDict
 
 from .hookspecs import hookimpl
 from .kernels import CUBIC_SPLINE, HYPERBOLIC, WENDLAND_C2, w_and_f, w_self
+from .axisymmetric import GHOST as MIRROR  # mobile flag of an axisymmetric run's mirror particles
 from .particles import Field
 from .terms import PairTerm, RELATIONS
 
@@ -114,6 +115,10 @@ class SimulationView(Protocol):
       only the constants it declares in ``provides`` (at ``setup``).
     * ``shared``: run-wide values by name; a plugin sets only what it declares in ``provides``
       and reads only what it declares in ``requires`` (checked at ``sphkit check``).
+    * ``real_particles()``: a context in which the store holds no mirror particles (an
+      axisymmetric run's axis ghosts, ``mobile == 2``), made again from the real ones when it
+      ends; a plugin that changes the topology (split, merge) works inside it. A no-op in
+      planar runs.
     """
 
     dim: int
@@ -130,6 +135,8 @@ class SimulationView(Protocol):
     nbrs: Any
     phases: Any
     shared: dict[str, Any]
+
+    def real_particles(self) -> Any: ...
 
 
 class Physics:
@@ -220,6 +227,6 @@ class Physics:
 
 __all__ = [
     "STAGES", "PluginConfig", "PhaseProperty", "Scene", "Physics", "Field", "hookimpl",
-    "PairTerm", "RELATIONS", "SimulationView",
+    "PairTerm", "RELATIONS", "SimulationView", "MIRROR",
     "w_and_f", "w_self", "HYPERBOLIC", "CUBIC_SPLINE", "WENDLAND_C2",
 ]

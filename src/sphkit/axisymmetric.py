@@ -111,7 +111,10 @@ class Axis:
         masses of every particle."""
         if self.orig.size and P.n == self.n_expected:
             g = slice(self.first, P.n)
-            for name in (P.arrays if names is None else names):
+            # the planar masses below are computed from m: a pass that reads them (as `m`) needs
+            # the mirrors' m refreshed too (m changes by vaporization; until December 2026 the
+            # mirrors kept the step's start m at the midpoint: 7e-5 of the transfer unbalanced)
+            for name in (P.arrays if names is None else (*names, "m")):
                 if name in ("id", "mobile") or name not in P.arrays:
                     continue
                 a = P[name]

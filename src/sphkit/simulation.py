@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import time
 import types
+from contextlib import contextmanager
 
 import numpy as np
 import pluggy
@@ -211,6 +212,20 @@ class Simulation:
         self.particles.reorder(perm)
         self.nbrs.invalidate()
         if self.axis is not None:
+            self.axis.add(self)
+            self.axis.refresh(self.particles)
+
+    @contextmanager
+    def real_particles(self):
+        """The store without mirror particles for the duration (a topology change on the real
+        particles: splitting, merging); the mirrors are made again from them afterwards."""
+        if self.axis is None:
+            yield self.particles
+            return
+        self.axis.remove(self)
+        try:
+            yield self.particles
+        finally:
             self.axis.add(self)
             self.axis.refresh(self.particles)
 
