@@ -102,6 +102,18 @@ def test_summary_contract(run_dir):
     assert s["status"] == "completed" and s["particles"] == 144
 
 
+@pytest.mark.parametrize("value, table, unit", [
+    (3e-4, "length", "µm"), (1.6e-3, "length", "mm"), (4.0, "length", "m"),
+    (2.75e-3, "time", "ms"), (2.4e-6, "time", "µs"), (0.5, "time", "s"), (0.0, "time", "µs")])
+def test_pictures_show_lengths_and_times_without_powers_of_ten(value, table, unit):
+    """A 300 um scene's axes in um (in metres its ticks, -0.00015 to 0.00015, overlapped)."""
+    from sphkit.output.pictures import _LENGTHS, _TIMES, unit_for
+
+    scale, label = unit_for(value, _LENGTHS if table == "length" else _TIMES)
+    assert label == unit
+    assert value == 0.0 or 1.0 <= value * scale < 1000.0 or label in ("m", "s")
+
+
 def test_pictures(run_dir):
     pics = sorted(p.name for p in (run_dir / "pictures").glob("*.png"))
     assert "t0000.png" in pics and "final.png" in pics and "series_taylor_green.png" in pics

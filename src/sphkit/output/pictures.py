@@ -34,6 +34,20 @@ class _Mirrored:
         return self.arrays[name]
 
 
+#: (smallest span, scale, label): a length is shown in the first unit whose span it reaches
+_LENGTHS = ((0.5, 1.0, "m"), (5e-4, 1e3, "mm"), (0.0, 1e6, "µm"))
+_TIMES = ((0.1, 1.0, "s"), (1e-4, 1e3, "ms"), (0.0, 1e6, "µs"))
+
+
+def unit_for(value: float, table=_LENGTHS) -> tuple[float, str]:
+    """(scale, label) that shows `value` (a span or a time) without a power of ten: a 300 µm
+    scene in µm (its ticks in metres, -0.00015 to 0.00015, ran into each other)."""
+    for smallest, scale, label in table:
+        if abs(value) >= smallest:
+            return scale, label
+    return table[-1][1], table[-1][2]
+
+
 def snapshot(path: Path, particles, phase_names: list[str], t: float, color_by: str,
              dx: float, title: str = "", axisymmetric: bool = False) -> None:
     """Scatter of the particles (2D; the x-y plane of a 3D run, 1D as a line; an axisymmetric
@@ -46,6 +60,10 @@ def snapshot(path: Path, particles, phase_names: list[str], t: float, color_by: 
     xy = x if x.shape[1] >= 2 else np.column_stack([x[:, 0], np.zeros(len(x))])
     ax.set_aspect("equal")
     span = max(np.ptp(xy[:, 0]), np.ptp(xy[:, 1]), dx)
+    scale, unit = unit_for(span)
+    xy = xy * scale
+    span *= scale
+    dx = dx * scale
     size = max(0.5, (72 * 5.0 * dx / span) ** 2)
     ax.scatter(xy[~fluid, 0], xy[~fluid, 1], s=size, c="0.55", marker="s", linewidths=0)
     if color_by == "phase":
@@ -54,7 +72,10 @@ def snapshot(path: Path, particles, phase_names: list[str], t: float, color_by: 
             sel = ph == k
             ax.scatter(xy[fluid][sel, 0], xy[fluid][sel, 1], s=size, linewidths=0,
                        label=phase_names[k])
-        ax.legend(loc="upper right", fontsize=8, markerscale=3)
+        legend = ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8,
+                           borderaxespad=0.0)  # beside the frame, off the particles
+        for handle in getattr(legend, "legend_handles", getattr(legend, "legendHandles", [])):
+            handle.set_sizes([30.0])  # the same marker whatever the particles' size
     else:
         if color_by == "speed":
             values, label = np.linalg.norm(particles["u"][fluid], axis=1), "speed [m/s]"
@@ -63,9 +84,10 @@ def snapshot(path: Path, particles, phase_names: list[str], t: float, color_by: 
             values, label = (np.linalg.norm(arr, axis=1) if arr.ndim > 1 else arr), color_by
         sc = ax.scatter(xy[fluid, 0], xy[fluid, 1], s=size, c=values, cmap="viridis", linewidths=0)
         fig.colorbar(sc, ax=ax, label=label, shrink=0.8)
-    ax.set_xlabel("r [m] (mirrored about the axis)" if axisymmetric else "x [m]")
-    ax.set_ylabel("z [m]" if axisymmetric else "y [m]")
-    ax.set_title(f"{title}  t = {t:.4g} s".strip())
+    ax.set_xlabel(f"r [{unit}] (mirrored about the axis)" if axisymmetric else f"x [{unit}]")
+    ax.set_ylabel(f"z [{unit}]" if axisymmetric else f"y [{unit}]")
+    t_scale, t_unit = unit_for(t, _TIMES)
+    ax.set_title(f"{title}  t = {t * t_scale:.4g} {t_unit}".strip())
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
@@ -89,7 +111,7 @@ def series_plot(path: Path, name: str, series: dict[str, np.ndarray]) -> None:
             ax.plot(axis, series[k], label=k)
     if len(ref_keys) == 2:
         ax.plot(series[ref_keys[0]], series[ref_keys[1]], "ko", label="reference")
-    ax.set_xlabel(t_key)
+    ax.set_xlabel(f"{t_key} [s]" if t_key in ("t", "time") else t_key)
     ax.legend(fontsize=8)
     ax.set_title(name)
     ax.grid(alpha=0.3)
