@@ -1,6 +1,7 @@
 """Run outputs: HDF5 snapshots and attributes, the XDMF sidecar, summary.json, pictures,
 and the stability guard that stops a blow-up and keeps what was written."""
 import json
+from pathlib import Path
 import xml.etree.ElementTree as ET
 
 import h5py
@@ -112,6 +113,41 @@ def test_pictures_show_lengths_and_times_without_powers_of_ten(value, table, uni
     scale, label = unit_for(value, _LENGTHS if table == "length" else _TIMES)
     assert label == unit
     assert value == 0.0 or 1.0 <= value * scale < 1000.0 or label in ("m", "s")
+
+
+def test_a_picture_frames_the_view_and_a_bad_view_names_the_field(tmp_path, monkeypatch):
+    """output.view frames a region (the axes' limits, in the picture's unit) and only the
+    particles in it are drawn; a view with hi below lo is refused naming output.view."""
+    import matplotlib.pyplot as plt
+
+    from sphkit.case import CaseError
+
+    raw = still_water()
+    bad = dict(raw, output={"view": [[0.5, 0.0], [0.1, 1.0]]})
+    with pytest.raises(CaseError, match="output.view"):
+        from conftest import case_from
+        case_from(bad)
+    seen = {}
+    real_savefig = plt.Figure.savefig
+
+    def savefig(fig, path, *a, **k):
+        ax = fig.axes[0]
+        seen[Path(path).name] = (ax.get_xlim(), sum(len(c.get_offsets()) for c in ax.collections[1:]))  # [0]: walls
+        return real_savefig(fig, path, *a, **k)
+
+    monkeypatch.setattr(plt.Figure, "savefig", savefig)
+    lo, hi = raw["domain"]["lo"], raw["domain"]["hi"]
+    view = [[lo[0], lo[1]], [0.5 * (lo[0] + hi[0]), hi[1]]]
+    for name, extra in (("all", []), ("half", ["--set", f"output.view={view}"])):
+        path = tmp_path / "case.yaml"
+        path.write_text(yaml.safe_dump(raw))
+        assert main(["run", str(path), "--out", str(tmp_path / name), "--quiet", "--set", "time.t_end=1e-4",
+                     "--set", "output.pictures=1", *extra]) == 0
+        seen[name] = seen.pop("t0000.png")
+    from sphkit.output.pictures import unit_for
+    scale, _ = unit_for(view[1][1] - view[0][1])
+    assert seen["half"][0] == pytest.approx((view[0][0] * scale, view[1][0] * scale))
+    assert 0.4 < seen["half"][1] / seen["all"][1] < 0.6   # about half the fluid drawn
 
 
 def test_pictures(run_dir):

@@ -15,7 +15,7 @@ from typing import Any, Literal
 
 import yaml
 from pydantic import (BaseModel, ConfigDict, Field, PositiveFloat, PrivateAttr, ValidationError,
-                      create_model, model_validator)
+                      create_model, field_validator, model_validator)
 
 from .materials import MaterialError, MaterialsSection, phase_properties_from, resolve_materials
 from .plugins import Offer, discover, material_backends
@@ -81,10 +81,21 @@ class Output(Strict):
     fields: list[str] | None = Field(None, description="fields to write; default all")
     pictures: int = Field(3, ge=0, le=1000, description="PNG snapshots over the run")
     color_by: str = Field("phase", description="field that colours the pictures (or 'speed')")
+    view: list[list[float]] | None = Field(
+        None, description="region the pictures frame, [[x_lo, y_lo], [x_hi, y_hi]] in m (axisymmetric: r may be "
+                          "negative, the mirrored side); default: every particle")
     checkpoint_every: int | None = Field(1000, ge=1, description="steps between checkpoints (DIR/checkpoint.pkl, "
                                                                  "for sphkit run --resume DIR); null: none")
     checkpoint_every_s: float | None = Field(None, gt=0, description="also a checkpoint when this many wall-clock "
                                                                       "seconds passed since the last")
+
+    @field_validator("view")
+    @classmethod
+    def _view(cls, v):
+        if v is not None and (len(v) != 2 or any(len(c) != 2 for c in v) or v[1][0] <= v[0][0] or v[1][1] <= v[0][1]):
+            raise ValueError(f"give [[x_lo, y_lo], [x_hi, y_hi]] with hi above lo (got {v}); "
+                             "e.g. view: [[-1e-4, 0], [1e-4, 1e-4]]")
+        return v
 
 
 class Body(Strict):

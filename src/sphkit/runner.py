@@ -203,7 +203,7 @@ def _run(plan: Plan, out: Path, quiet: bool, state: dict | None = None, callback
         pics.mkdir(exist_ok=True)
         from .output.pictures import snapshot  # matplotlib: 1.3 s of a start, only when drawing
         snapshot(pics / f"{tag}.png", sim.particles, sim.phases.names, sim.t, oc.color_by,
-                 sim.dx, title=case.name, axisymmetric=case.axisymmetric)
+                 sim.dx, title=case.name, axisymmetric=case.axisymmetric, view=oc.view)
 
     if state is None:
         result.write(sim.particles, sim.t, sim.step)

@@ -34,6 +34,16 @@ class _Mirrored:
         return self.arrays[name]
 
 
+class _Selected:
+    """The particles at `rows` only (the ones a picture's view frames)."""
+
+    def __init__(self, particles, rows: np.ndarray):
+        self.source, self.rows = particles, rows
+
+    def __getitem__(self, name):
+        return self.source[name][self.rows]
+
+
 #: (smallest span, scale, label): a length is shown in the first unit whose span it reaches
 _LENGTHS = ((0.5, 1.0, "m"), (5e-4, 1e3, "mm"), (0.0, 1e6, "µm"))
 _TIMES = ((0.1, 1.0, "s"), (1e-4, 1e3, "ms"), (0.0, 1e6, "µs"))
@@ -49,9 +59,11 @@ def unit_for(value: float, table=_LENGTHS) -> tuple[float, str]:
 
 
 def snapshot(path: Path, particles, phase_names: list[str], t: float, color_by: str,
-             dx: float, title: str = "", axisymmetric: bool = False) -> None:
+             dx: float, title: str = "", axisymmetric: bool = False,
+             view: list[list[float]] | None = None) -> None:
     """Scatter of the particles (2D; the x-y plane of a 3D run, 1D as a line; an axisymmetric
-    run mirrored about its axis, r from -r_max to r_max)."""
+    run mirrored about its axis, r from -r_max to r_max), framing `view` ([[x_lo, y_lo],
+    [x_hi, y_hi]] in m) where given; the colour scale then spans the particles in view."""
     if axisymmetric:
         particles = _Mirrored(particles)
     x = particles["x"]
@@ -59,7 +71,14 @@ def snapshot(path: Path, particles, phase_names: list[str], t: float, color_by: 
     fig, ax = plt.subplots(figsize=(6.4, 5.2), dpi=110)
     xy = x if x.shape[1] >= 2 else np.column_stack([x[:, 0], np.zeros(len(x))])
     ax.set_aspect("equal")
-    span = max(np.ptp(xy[:, 0]), np.ptp(xy[:, 1]), dx)
+    if view is not None:
+        inside = ((xy[:, 0] >= view[0][0]) & (xy[:, 0] <= view[1][0])
+                  & (xy[:, 1] >= view[0][1]) & (xy[:, 1] <= view[1][1]))
+        particles = _Selected(particles, np.nonzero(inside)[0])
+        x, xy, fluid = particles["x"], xy[inside], fluid[inside]
+        span = max(view[1][0] - view[0][0], view[1][1] - view[0][1], dx)
+    else:
+        span = max(np.ptp(xy[:, 0]), np.ptp(xy[:, 1]), dx)
     scale, unit = unit_for(span)
     xy = xy * scale
     span *= scale
@@ -84,6 +103,9 @@ def snapshot(path: Path, particles, phase_names: list[str], t: float, color_by: 
             values, label = (np.linalg.norm(arr, axis=1) if arr.ndim > 1 else arr), color_by
         sc = ax.scatter(xy[fluid, 0], xy[fluid, 1], s=size, c=values, cmap="viridis", linewidths=0)
         fig.colorbar(sc, ax=ax, label=label, shrink=0.8)
+    if view is not None:
+        ax.set_xlim(view[0][0] * scale, view[1][0] * scale)
+        ax.set_ylim(view[0][1] * scale, view[1][1] * scale)
     ax.set_xlabel(f"r [{unit}] (mirrored about the axis)" if axisymmetric else f"x [{unit}]")
     ax.set_ylabel(f"z [{unit}]" if axisymmetric else f"y [{unit}]")
     t_scale, t_unit = unit_for(t, _TIMES)
