@@ -121,6 +121,14 @@ def test_overrides_never_give_a_traceback_long(tmp_path, monkeypatch, base, over
     assert_clean(rc, err, tmp_path)
 
 
+def test_an_absurd_sound_speed_is_refused_by_name(tmp_path, monkeypatch):
+    """Found by the long fuzz (December 2026): phases.gas.sound_speed=1e308 overflowed the plan's
+    step estimate (a traceback); now the field's bound refuses it."""
+    rc, err = check(tmp_path, monkeypatch, CASES / "drop_in_gas_rest.yaml", ["phases.gas.sound_speed=1e308"])
+    assert rc == 2 and "phases.gas.sound_speed" in err, err
+    assert_clean(rc, err, tmp_path)
+
+
 def test_known_escapes_are_rejected(tmp_path, monkeypatch):
     for expr in ("().__class__.__bases__[0].__subclasses__()", "__import__('os').system('true')",
                  "(lambda: 1)()", "[x for x in (1, 2)]"):

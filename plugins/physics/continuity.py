@@ -178,7 +178,8 @@ class Continuity(Physics):
     Config = ContinuityConfig
     provides = ("c", "p_r", "fed")
     phase_properties = {
-        "sound_speed": PhaseProperty(None, "artificial sound speed c [m/s]; default: auto", ge=0.0),
+        # le: a fuzzed 1e308 m/s overflowed the plan's step estimate (a time step of 1e-316 s)
+        "sound_speed": PhaseProperty(None, "artificial sound speed c [m/s]; default: auto", ge=0.0, le=1.0e6),
         "p_background": PhaseProperty(None, "background pressure p_r [Pa]; default: "
                                             f"{BACKGROUND_FACTOR:g} rho_heavy U_ref^2 in every phase where a liquid "
                                             "with surface tension meets another fluid phase, else 0"),

@@ -68,6 +68,7 @@ class PhaseProperty:
     default: float | None
     doc: str
     ge: float | None = None
+    le: float | None = None
 
 
 @dataclass

@@ -136,7 +136,7 @@ def _phase_model(offers: dict[str, Offer]) -> type[BaseModel]:
             first, users = specs.get(prop, (spec, []))
             specs[prop] = (first, users + [offer.cls.name])
     extra: dict[str, Any] = {
-        prop: (float | None, Field(spec.default, ge=spec.ge,
+        prop: (float | None, Field(spec.default, ge=spec.ge, le=spec.le,
                                    description=f"{spec.doc} (used by {', '.join(users)})"))
         for prop, (spec, users) in specs.items()}
     return create_model("Phase", __base__=Strict,

@@ -1,6 +1,7 @@
 """The plan of a run: which physics are active and why, which fields exist, how big it is."""
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 from pydantic import ValidationError
@@ -70,7 +71,8 @@ class Plan:
     def steps_estimate(self) -> int | None:
         if not self.dt_estimate:
             return None
-        return int(self.case.time.t_end / self.dt_estimate) + 1
+        steps = self.case.time.t_end / self.dt_estimate
+        return int(steps) + 1 if math.isfinite(steps) else None
 
     def physics_named(self, name: str) -> Physics | None:
         """A fresh instance of an active physics (for questions about the plan), or None."""
