@@ -35,7 +35,6 @@ from pydantic import Field as F
 from pydantic import model_validator
 
 from sphkit.api import MIRROR, PhaseProperty, Physics, PluginConfig, hookimpl
-
 from sphkit.kernels import SUPPORT_RADIUS
 
 
@@ -314,11 +313,9 @@ class SplitMerge(Physics):
 
     @staticmethod
     def measured_mass(sim) -> np.ndarray:
-        """The mass m/m_r reads: m, or in an axisymmetric run the planar m / (2 pi |r|)."""
-        P = sim.particles
-        if not sim.scene.axisymmetric:
-            return P["m"]
-        return P["m"] / (2.0 * np.pi * np.maximum(np.abs(P["x"][:, 0]), 1e-300))
+        """The mass m/m_r reads: m, or in an axisymmetric run the planar m / (2 pi |r|) that the
+        core keeps current (`m_planar`, refreshed after each step and after the mirrors are made)."""
+        return sim.particles["m_planar" if sim.scene.axisymmetric else "m"]
 
     def after_step(self, sim):
         P = sim.particles

@@ -114,7 +114,7 @@ class Axis:
             # the planar masses below are computed from m: a pass that reads them (as `m`) needs
             # the mirrors' m refreshed too (m changes by vaporization; until December 2026 the
             # mirrors kept the step's start m at the midpoint: 7e-5 of the transfer unbalanced)
-            for name in (P.arrays if names is None else (*names, "m")):
+            for name in (P.arrays if names is None else {*names, "m"}):
                 if name in ("id", "mobile") or name not in P.arrays:
                     continue
                 a = P[name]
