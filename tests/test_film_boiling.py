@@ -105,6 +105,14 @@ def test_the_film_keeps_the_drop_off_the_hot_wall_and_without_it_the_drop_touche
     assert m["outcome_family"]["value"] == "film" and m["outcome_contact_max"]["value"] < 3
     assert m["outcome_gap_min"]["value"] > 0.1  # its lowest particles stayed above the wall's dx/2
     assert b["outcome_family"]["value"] == "contact" and b["outcome_contact_max"]["value"] >= 5
+    # the wall heat flow series: the film insulates (measured 324 W/m at the end, wetted 787 W/m)
+    film_h = with_film.sim.physics["impact_outcome"].history
+    bare_h = bare.sim.physics["impact_outcome"].history
+    assert all(np.isfinite(s.wall_heat) and s.wall_heat >= 0.0 for s in film_h[1:] + bare_h[1:])
+    assert bare_h[-1].wall_heat > 1.5 * film_h[-1].wall_heat
+    thin = np.array([s.film_thinnest for s in film_h])
+    assert np.nanmin(thin) >= 0.02 - 1e-12 and np.isfinite(thin).sum() > len(thin) // 2  # delta_min
+    assert all(np.isnan(s.film_thinnest) for s in bare_h)
 
 
 def test_summation_density_next_to_a_wall_counts_the_walls_volume():

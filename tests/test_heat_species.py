@@ -32,6 +32,29 @@ def test_heated_wall_erfc(case_raw, tmp_path):
     assert np.linalg.norm(P["u"], axis=1).max() < 1e-3  # the gas stays at rest
 
 
+def test_wall_heat_flow_books_the_heat_the_fluid_gains_and_matches_the_half_space(case_raw):
+    """The heat plugin's wall_heat_flow, summed over the steps, is the thermal energy the gas
+    gained (the lid is adiabatic; fluid-fluid conduction sums to zero), and at the end it is
+    the half-space's k dT / sqrt(pi alpha t) over the wall's width."""
+    import math
+    raw = case_raw("heated_wall_2d.yaml", output__pictures=0)
+    sim = Simulation(case_from(raw))
+    sim.setup()
+    heat = sim.physics["heat"]
+    e0, booked = heat.thermal_energy(sim), 0.0
+    t_end = raw["time"]["t_end"]
+    while sim.t < t_end * (1 - 1e-12):
+        assert sim.advance(t_end)
+        booked += sim.dt * sim.shared["wall_heat_flow"]
+    gained = heat.thermal_energy(sim) - e0
+    assert abs(gained - booked) / gained < 1e-12  # measured 1e-15
+    k, dT, alpha, width = 0.046, 200.0, 0.046 / 1200.0, 1e-3
+    exact = k * dT / math.sqrt(math.pi * alpha * sim.t) * width
+    assert sim.shared["wall_heat_flow"] == pytest.approx(exact, rel=0.01)  # measured -0.06 %
+    q = sim.particles["q_wall"]
+    assert q[sim.particles["mobile"] == 0].max() == 0.0 and q.max() > 0.0  # fluid takes it in
+
+
 def test_held_wall_temperature_is_measurably_worse(case_raw, tmp_path):
     """Holding the wall particles at T_w moves the effective surface dx/2 into the wall."""
     held = run_raw(case_raw("heated_wall_2d.yaml", output__pictures=0,

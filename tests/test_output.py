@@ -150,6 +150,22 @@ def test_a_picture_frames_the_view_and_a_bad_view_names_the_field(tmp_path, monk
     assert 0.4 < seen["half"][1] / seen["all"][1] < 0.6   # about half the fluid drawn
 
 
+def test_series_share_a_panel_per_unit_and_the_time_takes_the_probes_scale(tmp_path):
+    """A probe's SeriesAxes: series of one unit share a panel labelled with it, the time is drawn
+    in t U/D; without it the time is in µs (not 1e-5 s) and all series share one panel."""
+    import numpy as np
+    from sphkit.api import SeriesAxes
+    from sphkit.output.pictures import series_plot
+    t = np.linspace(0.0, 7.5e-5, 20)
+    data = {"t": t, "beta": 1 + t, "height": 1 - t, "apex": 2 - t, "heat": 3 + t}
+    axes = SeriesAxes(2.5e-5, "t U/D [-]", units={"beta": "-", "height": "D", "apex": "D", "heat": "W/m"},
+                      labels={"beta": "spreading factor"})
+    labels = series_plot(tmp_path / "a.png", "impact", data, axes)
+    assert labels == ["spreading factor [-]", "[D]", "heat [W/m]", "t U/D [-]"]
+    assert series_plot(tmp_path / "b.png", "impact", data) == ["", "t [µs]"]
+    assert (tmp_path / "a.png").stat().st_size > 0
+
+
 def test_pictures(run_dir):
     pics = sorted(p.name for p in (run_dir / "pictures").glob("*.png"))
     assert "t0000.png" in pics and "final.png" in pics and "series_taylor_green.png" in pics

@@ -42,4 +42,5 @@ analysis:
   impact_spreading: {phase: liquid}
   impact_outcome: {phase: liquid}
 time: {t_end: 3e-06}
-output: {snapshots: 20, pictures: 6, color_by: T}
+# the pictures frame the sheet and its fragments (1.75 D of the 2 D height) with the wall
+output: {snapshots: 20, pictures: 6, color_by: T, view: [[-2.0e-4, -1.25e-5], [2.0e-4, 7.5e-5]]}

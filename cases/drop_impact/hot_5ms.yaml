@@ -42,4 +42,5 @@ analysis:
   impact_spreading: {phase: liquid}
   impact_outcome: {phase: liquid}
 time: {t_end: 3e-05}
-output: {snapshots: 20, pictures: 6, color_by: T}
+# the pictures frame the film, its rim and a splash (2.25 D of the 3 D height) with the wall
+output: {snapshots: 20, pictures: 6, color_by: T, view: [[-1.5e-4, -1.25e-5], [1.5e-4, 1.0e-4]]}

@@ -17,7 +17,10 @@ feels p_a dx / m_a away from the wall (its share of the footprint), may give the
 makes, m''_a dx per unit depth, to its gas neighbours (below), and loses the
 wall's direct conduction: the heat that crosses the film is spent on that vapour, so the
 liquid's underside stays at its saturation temperature instead of being heated as if it wet
-the wall. Below a film of `delta_min` dx the film is counted as collapsed (the liquid touches:
+the wall. `sim.shared["film_heat_flow"]` is the model's change to the walls' heat flow [W per
+unit depth]: what crosses the films, sum_a q_a dx, less the conduction taken back (so the heat
+plugin's `wall_heat_flow` plus it is what the hot wall gives); `film_thinnest` is the thinnest
+film now [m]. Below a film of `delta_min` dx the film is counted as collapsed (the liquid touches:
 `film_collapsed`), and the pressure is that of delta_min.
 
 The film's vapour is handed to the gas only with `vapour_to_gas: true`: handed to the gas
@@ -139,12 +142,19 @@ def insulated_wall_conduction(a, b, r, f, rho, phase, T, T_couples, rho0, V_wall
     return -wall_conduction(a, b, r, f, rho, phase, T, T_couples, rho0, V_wall, rho_wall, kappa, cp, eta2)
 
 
+@njit(inline="always")
+def insulated_wall_heat(a, acc, m, phase, cp, rate_T, film_insulation):
+    """The conduction taken back from dT_a/dt, kept as the heat flow it was (<= 0) [W/m]."""
+    rate_T[a] += acc[0]
+    film_insulation[a] = m[a] * cp[phase[a]] * acc[0]
+
+
 class FilmBoiling(Physics):
     name = "film_boiling"
     stage = "forces"
     summary = "sub-grid vapour film under a liquid on a wall above its Leidenfrost temperature"
     Config = FilmBoilingConfig
-    provides = ("film_carried", "film_collapsed")
+    provides = ("film_carried", "film_collapsed", "film_heat_flow", "film_thinnest")
 
     @classmethod
     def needed(cls, scene, config):
@@ -163,7 +173,9 @@ class FilmBoiling(Physics):
 
     def fields(self, scene):
         return [Field("film_gap", doc="thickness of the vapour film under a carried liquid particle [m] "
-                                      "(0: not carried)")]
+                                      "(0: not carried)"),
+                Field("film_insulation", doc="the wall conduction the film takes back from a carried "
+                                             "particle [W per unit depth, <= 0]")]
 
     def setup(self, sim):
         liquid, gases, _ = evaporation_roles(sim.scene)
@@ -183,9 +195,12 @@ class FilmBoiling(Physics):
         self.film_mass = 0.0
         sim.shared["film_carried"] = 0
         sim.shared["film_collapsed"] = 0
+        sim.shared["film_heat_flow"] = 0.0
+        sim.shared["film_thinnest"] = float("nan")
 
     def pair_terms(self, scene):
-        return [PairTerm("insulated_wall", "fluid-wall", pair=insulated_wall_conduction, into=("rate:T",),
+        return [PairTerm("insulated_wall", "fluid-wall", pair=insulated_wall_conduction, sums=1,
+                         finish=insulated_wall_heat, writes=("rate:T", "film_insulation"),
                          args=("kappa", "cp", "eta2"))]
 
     def pair_args(self, sim):
@@ -210,6 +225,10 @@ class FilmBoiling(Physics):
             release_vapour(self.idx, mdot, nb.offsets, nb.idx, nb.w, P["phase"], self.gas_role, P["m"],
                            P["rho"], P["Y"], P.rate("m"), P.rate("rho"), P.rate("Y"))
         self.mdot_total = float(mdot.sum())
+        # the film's change to the walls' heat flow: what crosses the films (it makes vapour)
+        # less the direct conduction taken back from the carried particles
+        sim.shared["film_heat_flow"] = self.mdot_total * self.h_v + float(np.sum(P["film_insulation"]))
+        sim.shared["film_thinnest"] = float(thinnest) if self.idx.size else float("nan")
         sim.shared["film_carried"] = int(self.idx.size)
         sim.shared["film_collapsed"] = int(collapsed)
         self.collapsed_max = max(self.collapsed_max, collapsed)

@@ -10,7 +10,9 @@ the velocity for no-slip), which puts T = T_w on the wall surface; "held" keeps 
 which measured puts the surface at the first wall layer, dx/2 too deep. A wall body without a
 temperature is adiabatic (it takes no part in the sums). Walls are not a phase: a fluid
 particle a meets a wall with its own conductivity (2 kappa_a) and the volume the wall presents
-to a's phase (see the walls plugin). dt limit 0.1 h^2 / alpha_max.
+to a's phase (see the walls plugin); the heat each fluid particle takes from the walls is kept
+in `q_wall` and its sum over the fluid in `sim.shared["wall_heat_flow"]` (W, per unit depth in
+2D; the planar value in axisymmetric runs), positive into the fluid. dt limit 0.1 h^2 / alpha_max.
 Axisymmetric runs add the hoop term (kappa/(rho C_p)) (1/r) dT/dr (hoop_conduction).
 """
 from __future__ import annotations
@@ -78,6 +80,14 @@ def wall_conduction(a, b, r, f, rho, phase, T, T_couples, rho0, V_wall, rho_wall
 
 
 @njit(inline="always")
+def wall_heat(a, acc, m, phase, cp, rate_T, q_wall):
+    """Adds the walls' conduction to dT_a/dt and keeps it as the heat flow it is,
+    q_wall = m_a C_p dT_a/dt [W; per unit depth in 2D]."""
+    rate_T[a] += acc[0]
+    q_wall[a] = m[a] * cp[phase[a]] * acc[0]
+
+
+@njit(inline="always")
 def radial_temperature_gradient(a, b, f, rx, m, rho, T):
     """dT/dr at a: sum_b V_b (T_b - T_a) dW_ab/dr_a (fluid neighbours, mirror particles included)."""
     return radial_derivative(m[b] / rho[b], f, rx, T[b] - T[a])
@@ -100,6 +110,7 @@ class Heat(Physics):
     axisymmetric = True
     summary = "heat conduction; isothermal (given T) and adiabatic walls"
     Config = HeatConfig
+    provides = ("wall_heat_flow",)
     phase_properties = {
         "kappa": PhaseProperty(None, "thermal conductivity kappa [W/(m K)]", ge=0.0),
         "cp": PhaseProperty(None, "specific heat capacity C_p [J/(kg K)]", ge=0.0),
@@ -119,7 +130,14 @@ class Heat(Physics):
         return [Field("T", integrated=True, doc="temperature [K]"),
                 Field("T_couples", dtype="int8", default=1,
                       doc="1: takes part in conduction; 0: adiabatic wall particle"),
-                Field("T_wall", doc="prescribed temperature of a wall particle [K]")]
+                Field("T_wall", doc="prescribed temperature of a wall particle [K]")] + (
+            [Field("q_wall", doc="heat flow from the walls into a fluid particle, m C_p dT/dt from its "
+                                 "wall pairs [W; per unit depth in 2D]")] if self.wall_heat(scene) else [])
+
+    @staticmethod
+    def wall_heat(scene) -> bool:
+        """Whether some wall is held at a temperature (the walls then conduct into the fluid)."""
+        return bool(scene.n_wall and scene.wall_temperatures.size)
 
     def dt_estimate(self, scene):
         require(scene.phases, ("kappa", "cp"), scene.fluid_phases, "heat")
@@ -145,13 +163,14 @@ class Heat(Physics):
         alpha = self.kappa / (sim.phases["rho0"] * self.cp)
         self.alpha_max = float(np.max(alpha[[sim.phases.names.index(p) for p in used]]))
         self.mean = MEANS[self.config.conductivity_mean]
+        sim.shared["wall_heat_flow"] = float("nan")  # until the first evaluation
 
     def pair_terms(self, scene):
         terms = [PairTerm("conduction", "fluid-fluid", pair=conduction, into=("rate:T",),
                           args=("kappa", "cp", "mean", "eta2"))]
-        if scene.n_wall:
-            terms.append(PairTerm("wall_conduction", "fluid-wall", pair=wall_conduction,
-                                  into=("rate:T",), args=("kappa", "cp", "eta2")))
+        if self.wall_heat(scene):
+            terms.append(PairTerm("wall_conduction", "fluid-wall", pair=wall_conduction, sums=1,
+                                  finish=wall_heat, writes=("rate:T", "q_wall"), args=("kappa", "cp", "eta2")))
             if self.config.wall_temperature == "mirrored":
                 terms.append(PairTerm("mirror_wall_temperature", "wall-fluid", hook="prepare",
                                       pair=wall_fluid_temperature, sums=2, finish=mirror_temperature,
@@ -160,6 +179,11 @@ class Heat(Physics):
             terms.append(PairTerm("hoop_conduction", "fluid-fluid", pair=radial_temperature_gradient, sums=1,
                                   finish=hoop_conduction, writes=("rate:T",), args=("kappa", "cp")))
         return terms
+
+    def rates(self, sim):
+        if "q_wall" in sim.particles:
+            P = sim.particles
+            sim.shared["wall_heat_flow"] = float(np.sum(P["q_wall"][P["mobile"] == 1]))
 
     def pair_args(self, sim):
         return {"kappa": self.kappa, "cp": self.cp, "mean": self.mean,

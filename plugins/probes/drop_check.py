@@ -34,7 +34,7 @@ import math
 import numpy as np
 from pydantic import Field as F
 
-from sphkit.api import Physics, PluginConfig, hookimpl
+from sphkit.api import Physics, PluginConfig, SeriesAxes, hookimpl
 from sphkit.operators import kinetic_energy_and_max_speed
 
 
@@ -193,6 +193,12 @@ class DropCheck(Physics):
             out["pressure_jump_end"] = {"value": jump_end, "reference": jump_ref,
                                         "error": abs(jump_end - jump_ref) / jump_ref, "tolerance": float("nan")}
         return out
+
+    def series_axes(self, sim):
+        per = "/m" if sim.dim == 2 and not getattr(sim.scene, "axisymmetric", False) else ""
+        return SeriesAxes(units={"kinetic_energy": f"J{per}", "max_speed": "m/s", "pressure_jump": "Pa"},
+                          labels={"kinetic_energy": "kinetic energy", "max_speed": "largest speed",
+                                  "pressure_jump": "pressure jump"})
 
     def series(self):
         return {"t": np.array(self.t), "kinetic_energy": np.array(self.e), "max_speed": np.array(self.v),

@@ -23,7 +23,7 @@ import math
 import numpy as np
 from pydantic import Field as F
 
-from sphkit.api import Physics, PluginConfig, hookimpl
+from sphkit.api import Physics, PluginConfig, SeriesAxes, hookimpl
 from sphkit_plugins.probes.drop_check import volume_radius
 
 
@@ -139,6 +139,9 @@ class DropOscillation(Physics):
             "zero_crossings": {"value": crossings, "reference": float("nan"), "error": float("nan"),
                                "tolerance": float("nan")},
         }
+
+    def series_axes(self, sim):
+        return SeriesAxes(units={"anisotropy": "-"}, labels={"anisotropy": "deformation e"})
 
     def series(self):
         return {"t": np.array(self.t), "anisotropy": np.array(self.e)}

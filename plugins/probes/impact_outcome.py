@@ -14,6 +14,11 @@ Every `every` steps the probe records, for the main piece (the heaviest) and the
                        that particles resolve, in spacings)
     com_velocity       the main piece's centre-of-mass velocity normal to the wall, / U
     evaporated         liquid mass lost since the start / initial liquid mass
+    wall_heat          heat flow from the walls into the fluid [W per unit depth in 2D]: what
+                       the heat plugin conducts plus what crosses a film model's vapour films
+                       (nan without heat conduction from a wall)
+    film_thinnest      the film model's thinnest vapour film now, / dx (nan: no film model or
+                       no liquid on a film)
 
     domain_margin      the liquid's closest approach to the domain's top and sides, / D (reported)
 
@@ -40,7 +45,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from pydantic import Field as F
 
-from sphkit.api import Physics, PluginConfig, hookimpl
+from sphkit.api import Physics, PluginConfig, SeriesAxes, hookimpl
 
 from .impact_spreading import drop_scale
 from .liquid_clusters import Pieces, pieces
@@ -82,12 +87,16 @@ class ImpactState:
     com_velocity: float
     evaporated: float
     film_contact: int = -1  # liquid particles whose vapour film collapsed (-1: no film model)
+    wall_heat: float = float("nan")
+    film_thinnest: float = float("nan")
 
 
 def measure(t: float, x: np.ndarray, u: np.ndarray, m: np.ndarray, parts: Pieces, m0: float,
-            c: ImpactOutcomeConfig, dx: float, D: float, U: float, film_contact: int = -1) -> ImpactState:
+            c: ImpactOutcomeConfig, dx: float, D: float, U: float, film_contact: int = -1,
+            wall_heat: float = float("nan"), film_thinnest: float = float("nan")) -> ImpactState:
     """The sample at time t of the liquid split into `parts` (x, u, m of the whole store);
-    film_contact: what a film model says touches the wall (-1: none runs)."""
+    film_contact: what a film model says touches the wall (-1: none runs); wall_heat [W/m] and
+    film_thinnest [m] as the heat and film plugins report them (nan: not running)."""
     total = parts.total
     main = parts.main()
     sizes = np.array([p.size for p in parts.members[1:]], dtype=np.int64)
@@ -105,7 +114,8 @@ def measure(t: float, x: np.ndarray, u: np.ndarray, m: np.ndarray, parts: Pieces
         contact=int(touching.size), wetted_width=wetted,
         gap=float(low.mean() - 0.5 * dx) / dx if low.size else float("nan"),
         com_velocity=float(np.dot(u[main, 1], mm) / mm.sum()) / U if main.size else 0.0,
-        evaporated=float(1.0 - total / m0) if m0 else 0.0, film_contact=film_contact)
+        evaporated=float(1.0 - total / m0) if m0 else 0.0, film_contact=film_contact,
+        wall_heat=wall_heat, film_thinnest=film_thinnest / dx)
 
 
 def classify(history: list[ImpactState], c: ImpactOutcomeConfig) -> tuple[str, dict]:
@@ -141,7 +151,7 @@ class ImpactOutcome(Physics):
     summary = "outcome of a drop impact (deposition, splash, breakup, rebound) from the liquid's pieces"
     Config = ImpactOutcomeConfig
     phase_config = ("phase",)
-    optional = ("film_collapsed",)
+    optional = ("film_collapsed", "wall_heat_flow", "film_heat_flow", "film_thinnest")
 
     def setup(self, sim):
         c = self.config
@@ -163,9 +173,12 @@ class ImpactOutcome(Physics):
         liquid = self.liquid(sim)
         parts = pieces(nb.offsets, nb.idx, nb.r, liquid, P["m"], c.link * sim.dx)
         if parts.members:
-            film = int(sim.shared.get("film_collapsed", -1))
+            shared = sim.shared
+            film = int(shared.get("film_collapsed", -1))
+            heat = shared.get("wall_heat_flow", float("nan")) + shared.get("film_heat_flow", 0.0)
             self.history.append(measure(sim.t, P["x"], P["u"], P["m"], parts, self.m0, c, sim.dx,
-                                        self.D, self.U, film))
+                                        self.D, self.U, film, heat,
+                                        shared.get("film_thinnest", float("nan"))))
             self.margins.append(self.domain_margin(sim, P["x"][liquid]))
 
     def domain_margin(self, sim, x: np.ndarray) -> float:
@@ -193,6 +206,20 @@ class ImpactOutcome(Physics):
         for key, value in numbers.items():
             out[f"outcome_{key}"] = {"value": value, "reference": None, "error": nan, "tolerance": nan}
         return out
+
+    def series_axes(self, sim):
+        fraction, count = "-", "particles"
+        return SeriesAxes(self.D / self.U, "t U/D [-]", units={
+            "main_fraction": fraction, "fragment_fraction": fraction, "stray_fraction": fraction,
+            "evaporated": fraction, "fragments": "pieces", "contact": count, "film_contact": count,
+            "wetted_width": "D", "gap": "dx", "film_thinnest": "dx", "com_velocity": "U",
+            "wall_heat": "W/m" if sim.dim == 2 else "W"},
+            labels={"main_fraction": "main piece", "fragment_fraction": "fragments",
+                    "stray_fraction": "strays", "evaporated": "evaporated", "contact": "touching the wall",
+                    "film_contact": "film collapsed", "gap": "gap under the main piece",
+                    "film_thinnest": "thinnest vapour film", "wetted_width": "wetted width",
+                    "com_velocity": "normal velocity", "wall_heat": "wall heat flow",
+                    "fragments": "fragments"})
 
     def series(self):
         rows = [asdict(s) for s in self.history]

@@ -29,7 +29,7 @@ import math
 import numpy as np
 from pydantic import Field as F
 
-from sphkit.api import Physics, PluginConfig, hookimpl
+from sphkit.api import Physics, PluginConfig, SeriesAxes, hookimpl
 
 from .liquid_clusters import pieces
 
@@ -140,6 +140,10 @@ class ImpactSpreading(Physics):
                                        "tolerance": nan},
                 "detached_particles_max": {"value": max(self.detached), "reference": 0, "error": nan,
                                            "tolerance": nan}}
+
+    def series_axes(self, sim):
+        return SeriesAxes(self.D / self.U, "t U/D [-]", units={"spreading_factor": "-", "height": "D"},
+                          labels={"spreading_factor": "spreading factor β", "height": "apex height"})
 
     def series(self):
         return {"t": np.array(self.t), "spreading_factor": np.array(self.beta), "height": np.array(self.height)}

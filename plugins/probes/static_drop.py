@@ -26,7 +26,7 @@ import math
 import numpy as np
 from pydantic import Field as F
 
-from sphkit.api import Physics, PluginConfig, hookimpl
+from sphkit.api import Physics, PluginConfig, SeriesAxes, hookimpl
 
 
 class StaticDropConfig(PluginConfig):
@@ -120,6 +120,10 @@ class StaticDrop(Physics):
         else:
             ref = law_s(4.0 * K * t / self.r0 ** 2, self.config.r_L / self.r0)
         return t, s, ref, K
+
+    def series_axes(self, sim):
+        return SeriesAxes(units={"r2_sim": "-", "r2_law": "-"},
+                          labels={"r2_sim": "(r_s/r_0)² simulated", "r2_law": "(r_s/r_0)² law"})
 
     def series(self):
         if not hasattr(self, "_sim"):

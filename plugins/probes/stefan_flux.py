@@ -22,7 +22,7 @@ from typing import Literal
 import numpy as np
 from pydantic import Field as F
 
-from sphkit.api import Physics, PluginConfig, hookimpl
+from sphkit.api import Physics, PluginConfig, SeriesAxes, hookimpl
 
 
 class StefanFluxConfig(PluginConfig):
@@ -101,6 +101,12 @@ class StefanFlux(Physics):
         rho_g = float(np.mean(P["rho"][tube]))  # the gas's density in the tube (it rises in a closed tube)
         Y_s, Y_H = self._mean(sim, "liquid", "Y_s"), self._mean(sim, "held", "Y")
         return rho_g * self.D / H * np.log((1.0 - Y_H) / (1.0 - Y_s))
+
+    def series_axes(self, sim):
+        unit = "kg/m²/s"
+        return SeriesAxes(units={"flux": unit, "steady_flux": unit, "diffusion_transient": unit},
+                          labels={"flux": "vapour flux out of the tube", "steady_flux": "steady (seed's formula)",
+                                  "diffusion_transient": "diffusion transient"})
 
     def series(self):
         t, M, bottom, top = np.array(self.samples).T

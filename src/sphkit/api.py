@@ -71,6 +71,19 @@ class PhaseProperty:
     le: float | None = None
 
 
+@dataclass(frozen=True)
+class SeriesAxes:
+    """How a probe's time series are drawn (its `series_axes()`): the time axis in a scale of
+    the scene's own (t U/D for an impact: `time_scale` D/U seconds per unit, `time_label`) or
+    in s, ms or µs (time_scale None), and
+    each series' unit; the series that share a unit share a panel, labelled with it."""
+
+    time_scale: float | None = None  # None: the time in s, ms or µs, as it reads best
+    time_label: str = "t"
+    units: dict[str, str] = field(default_factory=dict)  # series key -> unit ("-": a pure number)
+    labels: dict[str, str] = field(default_factory=dict)  # series key -> legend text (default: the key)
+
+
 @dataclass
 class Scene:
     """What a case puts in the domain, before any physics field is allocated."""
@@ -217,6 +230,11 @@ class Physics:
         """A time-step estimate before the run (for the plan); None if no limit."""
         return None
 
+    def series_axes(self, sim: SimulationView) -> SeriesAxes | None:
+        """A probe with ``series()``: the time scale and the unit of each series for its plot
+        (None: time in s, ms or µs and every series in one panel)."""
+        return None
+
     def phase_index(self, sim, name: str, key: str = "phase") -> int:
         """Index of phase `name` in sim.phases, or an error naming this plugin's config field."""
         names = list(sim.phases.names)
@@ -228,6 +246,6 @@ class Physics:
 
 __all__ = [
     "STAGES", "PluginConfig", "PhaseProperty", "Scene", "Physics", "Field", "hookimpl",
-    "PairTerm", "RELATIONS", "SimulationView", "MIRROR",
+    "PairTerm", "RELATIONS", "SimulationView", "MIRROR", "SeriesAxes",
     "w_and_f", "w_self", "HYPERBOLIC", "CUBIC_SPLINE", "WENDLAND_C2",
 ]

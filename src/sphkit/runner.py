@@ -264,7 +264,7 @@ def _run(plan: Plan, out: Path, quiet: bool, state: dict | None = None, callback
             if oc.pictures:
                 pics.mkdir(exist_ok=True)
                 from .output.pictures import series_plot
-                series_plot(pics / f"series_{phys.name}.png", phys.name, data)
+                series_plot(pics / f"series_{phys.name}.png", phys.name, data, phys.series_axes(sim))
     first = step_times[0] if step_times else 0.0
     rest = step_times[1:]
     loop_s = float(sum(rest))

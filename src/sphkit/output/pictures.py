@@ -115,14 +115,16 @@ def snapshot(path: Path, particles, phase_names: list[str], t: float, color_by: 
     plt.close(fig)
 
 
-def series_plot(path: Path, name: str, series: dict[str, np.ndarray]) -> None:
+def series_plot(path: Path, name: str, series: dict[str, np.ndarray], axes=None) -> list[str]:
     """Plot every series against the first one (the time axis); a series sampled on its own
-    time axis (a key ending in `_t` before it) is plotted against that."""
+    time axis (a key ending in `_t` before it) is plotted against that. With `axes` (a
+    probe's `SeriesAxes`) the time is drawn in its scale and the series that share a unit
+    share a panel labelled with it; without, the time is in s, ms or µs and all share one.
+    Returns the panels' y labels and, last, the time axis's label."""
     keys = list(series)
     t_key = keys[0]
-    fig, ax = plt.subplots(figsize=(6.4, 4.0), dpi=110)
     ref_keys = [k for k in keys[1:] if k.startswith("reference_")]
-    axis = series[t_key]
+    lines, axis = [], series[t_key]
     for k in keys[1:]:
         if k.startswith("reference_"):
             continue
@@ -130,16 +132,41 @@ def series_plot(path: Path, name: str, series: dict[str, np.ndarray]) -> None:
             axis = series[k]
             continue
         if len(series[k]) == len(axis):
-            ax.plot(axis, series[k], label=k)
+            lines.append((k, axis))
+    is_time = t_key in ("t", "time")
+    t_end = float(np.max(np.abs(series[t_key]), initial=0.0))
+    t_scale, t_unit = unit_for(t_end, _TIMES) if is_time else (1.0, "")
+    t_label = f"t [{t_unit}]" if is_time else t_key
+    unit_of, label_of = {k: "" for k, _ in lines}, {}
+    if axes is not None:
+        if axes.time_scale is not None:
+            t_scale, t_label = 1.0 / axes.time_scale, axes.time_label
+        unit_of = {k: axes.units.get(k, k) for k, _ in lines}
+        label_of = axes.labels
+    panels = list(dict.fromkeys(unit_of.values())) or [""]
+    fig, ax = plt.subplots(len(panels), 1, figsize=(6.4, 1.2 + (2.3 if len(panels) < 4 else 1.8) * len(panels)), dpi=110, sharex=True,
+                           squeeze=False)
+    ax = ax[:, 0]
+    for k, x in lines:
+        ax[panels.index(unit_of[k])].plot(x * t_scale, series[k], label=label_of.get(k, k))
     if len(ref_keys) == 2:
-        ax.plot(series[ref_keys[0]], series[ref_keys[1]], "ko", label="reference")
-    ax.set_xlabel(f"{t_key} [s]" if t_key in ("t", "time") else t_key)
-    ax.legend(fontsize=8)
-    ax.set_title(name)
-    ax.grid(alpha=0.3)
+        target = ref_keys[1][len("reference_"):]
+        row = panels.index(unit_of[target]) if target in unit_of else 0
+        ax[row].plot(series[ref_keys[0]] * t_scale, series[ref_keys[1]], "ko", label="reference")
+    for row, unit in zip(ax, panels):
+        names = row.get_legend_handles_labels()[1]
+        if axes is not None:  # one series: its name and unit on the axis; several: a legend
+            only = names[0] if len(names) == 1 else ""
+            row.set_ylabel(f"{only} [{unit}]".strip() if unit else only, fontsize=9)
+        if len(names) > 1 or (names and axes is None):
+            row.legend(fontsize=8)
+        row.grid(alpha=0.3)
+    ax[-1].set_xlabel(t_label)
+    ax[0].set_title(name)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
+    return [row.get_ylabel() for row in ax] + [t_label]
 
 
 def saturation_plot(path: Path, fluid: str, curves: dict) -> None:
