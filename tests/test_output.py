@@ -101,6 +101,7 @@ def test_summary_contract(run_dir):
     for m in s["metrics"].values():
         assert set(m) == {"value", "reference", "error", "tolerance"}
     assert s["status"] == "completed" and s["particles"] == 144
+    assert s["guards"]["fluid_paired_max"] < 0.1  # the still-water box does not pair
 
 
 @pytest.mark.parametrize("value, table, unit", [
@@ -291,6 +292,38 @@ def test_sound_speed_from_the_fall_and_a_mach_warning(tmp_path):
     guards = run_raw(raw, tmp_path / "fall").summary["guards"]
     assert guards["max_mach"] > 0.3  # about sqrt(2 g 0.06) / 3 = 0.36 at the floor
     assert any("Mach number" in w for w in guards["warnings"])
+
+
+def test_particles_in_pairs_are_counted_and_a_lattice_has_none():
+    """The pairing guard: a square lattice has no pairs; the same lattice with every second
+    column moved half a spacing towards its neighbour is all pairs; a pair of split daughters
+    (half mass, 0.45 dx apart) is a pair only of its own spacing (0.71 dx), not of dx."""
+    import numpy as np
+    from scipy.spatial import cKDTree
+    from sphkit.guards import PAIR_DISTANCE, paired_share
+
+    def share(x, m):
+        pairs = cKDTree(x).query_pairs(2.6, output_type="ndarray")
+        a = np.concatenate([pairs[:, 0], pairs[:, 1]])
+        b = np.concatenate([pairs[:, 1], pairs[:, 0]])
+        order = np.argsort(a, kind="stable")
+        a, b = a[order], b[order]
+        offsets = np.searchsorted(a, np.arange(len(x) + 1)).astype(np.int64)
+        r = np.linalg.norm(x[a] - x[b], axis=1)
+        return paired_share(offsets, b.astype(np.int64), r, np.ones(len(x), np.int8), m, np.ones(len(x)),
+                            2, PAIR_DISTANCE)
+
+    g = np.stack(np.meshgrid(np.arange(10.0), np.arange(10.0), indexing="ij"), -1).reshape(-1, 2)
+    ones = np.ones(len(g))
+    assert share(g, ones) == 0.0
+    moved = g.copy()
+    moved[moved[:, 0] % 2 == 1, 0] -= 0.5
+    assert share(moved, ones) == 1.0
+    split = np.vstack([g, [[4.5, 4.5], [4.95, 4.5]]])  # two daughters in an open cell
+    m = np.concatenate([ones, [0.5, 0.5]])
+    assert share(split, m) == 0.0  # 0.45 > 0.6 x 0.71 = 0.42
+    split[-1, 0] = 4.8  # 0.3 apart
+    assert share(split, m) == pytest.approx(2 / len(split))
 
 
 def test_a_particle_inside_a_wall_is_counted():

@@ -13,7 +13,13 @@ liquid in tension, docs/impact.md), and a background pressure above the largest 
 swing (rho c U at an impact) keeps the fluid out of it. That warning only with several fluid
 phases: a single-phase free surface is held at p = 0 and dips below it as a matter of course
 (the dam break at a/10: 89 % of the water at p < 0 in one snapshot, its front within 5 % of
-the experiment). All go into
+the experiment). And the share of the fluid in pairs: particles with a fluid neighbour nearer
+than `PAIR_DISTANCE` of their own spacing (m/rho)^(1/dim) (a lattice's nearest neighbour sits
+at 1, a hexagonal arrangement's at 1.07; a pair at about 0.5): a pair acts as one particle,
+so the run has half the resolution it claims. Measured with the cubic spline at h = 1.3 dx
+under a background pressure: 80-88 % of the gas and 20-51 % of the liquid of the main job
+(hot_1ms, 16 per D) in pairs within 5-15 us, 84 % of the gas and 62 % of the water in the
+drop oscillation at 10 per D; with Wendland C2, none (docs/interface.md). All go into
 summary.json (`guards`), the first two into the progress line, with a warning printed once
 when a level is crossed.
 """
@@ -76,6 +82,33 @@ def tension_share(p, mobile):
     return below / n if n else 0.0
 
 
+#: share of the fluid in pairs above which a run warns
+PAIR_WARN = 0.1
+#: two fluid particles nearer than this fraction of the smaller one's spacing are a pair
+PAIR_DISTANCE = 0.6
+
+
+@njit(cache=True)
+def paired_share(offsets, idx, r, mobile, m, rho, dim, fraction):
+    """Share of the fluid particles (mobile == 1) with a fluid neighbour nearer than `fraction`
+    of the smaller of their spacings (m/rho)^(1/dim)."""
+    n = 0
+    paired = 0
+    for a in range(mobile.size):
+        if mobile[a] != 1:
+            continue
+        n += 1
+        sa = (m[a] / rho[a]) ** (1.0 / dim)
+        for k in range(offsets[a], offsets[a + 1]):
+            b = idx[k]
+            if mobile[b] != 1 or r[k] >= fraction * sa:
+                continue
+            if r[k] < fraction * (m[b] / rho[b]) ** (1.0 / dim):
+                paired += 1
+                break
+    return paired / n if n else 0.0
+
+
 #: a fluid particle closer than this (in dx) to a wall particle is inside the wall: the first
 #: fluid layer sits a whole dx from the first wall layer's centres
 WALL_DEPTH = 0.5
@@ -111,6 +144,8 @@ class Guards:
     max_in_walls: int = 0
     tension: float = 0.0
     max_tension: float = 0.0
+    paired: float = 0.0
+    max_paired: float = 0.0
     warnings: list[str] = field(default_factory=list)
 
     @classmethod
@@ -152,8 +187,20 @@ class Guards:
                                "makes particles clump; raise the background pressure (phases.<name>.p_background) "
                                "above the largest pressure swing (about rho c U where a fluid hits a wall)")
                 self.max_tension = self.tension
-        if sim.scene.n_wall and sim.nbrs.offsets is not None and sim.nbrs.offsets.size == P.n + 1:
-            nb = sim.nbrs
+        nb = sim.nbrs
+        if nb.offsets is not None and nb.offsets.size == P.n + 1:
+            mass = P["m_planar"] if "m_planar" in P else P["m"]  # axisymmetric: the planar mass
+            self.paired = paired_share(nb.offsets, nb.idx, nb.r, P["mobile"], mass, P["rho"], sim.dim,
+                                       PAIR_DISTANCE)
+            if self.paired > self.max_paired:
+                if self.paired > PAIR_WARN >= self.max_paired:
+                    self._warn(f"{100 * self.paired:.0f} % of the fluid particles are in pairs at step {sim.step} "
+                               f"(t = {sim.t:.4g} s: a neighbour nearer than {PAIR_DISTANCE:g} of their spacing; "
+                               f"warning above {100 * PAIR_WARN:g} %): a pair acts as one particle. The cubic "
+                               "spline pairs under a background pressure (measured); resolution.kernel: "
+                               "wendland_c2 did not")
+                self.max_paired = self.paired
+        if sim.scene.n_wall and nb.offsets is not None and nb.offsets.size == P.n + 1:
             self.in_walls = inside_walls(nb.offsets, nb.idx, nb.r, P["mobile"], WALL_DEPTH * sim.dx)
             if self.in_walls > self.max_in_walls:
                 if self.max_in_walls == 0:
@@ -175,6 +222,9 @@ class Guards:
                 "fluid_in_walls_end": self.in_walls,
                 "fluid_below_zero_pressure_max": self.max_tension,
                 "fluid_below_zero_pressure_end": self.tension,
+                "fluid_paired_max": self.max_paired,
+                "fluid_paired_end": self.paired,
+                "paired_warn_level": PAIR_WARN,
                 "max_mach": self.max_mach,
                 "mach_warn_level": MACH_WARN,
                 "warnings": list(self.warnings)}

@@ -8,6 +8,17 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from mpl_toolkits.axes_grid1 import make_axes_locatable  # noqa: E402
+
+#: units of the fields people colour by (a field not listed is shown by its name)
+FIELD_UNITS = {"T": "K", "Y": "-", "rho": "kg/m³", "p": "Pa", "m": "kg", "Y_s": "-", "q_wall": "W/m",
+               "st_kappa": "1/m"}
+
+
+def field_label(name: str) -> str:
+    """A colour bar's label: the field and its unit where known ('T [K]')."""
+    unit = FIELD_UNITS.get(name)
+    return f"{name} [{unit}]" if unit else name
 
 
 class _Mirrored:
@@ -102,10 +113,16 @@ def snapshot(path: Path, particles, phase_names: list[str], t: float, color_by: 
             arr = particles[color_by][fluid]
             values, label = (np.linalg.norm(arr, axis=1) if arr.ndim > 1 else arr), color_by
         sc = ax.scatter(xy[fluid, 0], xy[fluid, 1], s=size, c=values, cmap="viridis", linewidths=0)
-        fig.colorbar(sc, ax=ax, label=label, shrink=0.8)
+        bar_axes = make_axes_locatable(ax).append_axes("right", size="4%", pad=0.08)  # the frame's height
+        fig.colorbar(sc, cax=bar_axes, label=label if color_by == "speed" else field_label(color_by))
     if view is not None:
         ax.set_xlim(view[0][0] * scale, view[1][0] * scale)
         ax.set_ylim(view[0][1] * scale, view[1][1] * scale)
+    ax.autoscale_view()
+    ax.apply_aspect()  # at the frame's final scale: fluid markers 0.85 dx across, wall squares dx
+    points = (ax.transData.transform((dx, 0.0)) - ax.transData.transform((0.0, 0.0)))[0] * 72.0 / fig.dpi
+    for k, collection in enumerate(ax.collections):
+        collection.set_sizes([max(0.5, ((1.0 if k == 0 else 0.85) * points) ** 2)])
     ax.set_xlabel(f"r [{unit}] (mirrored about the axis)" if axisymmetric else f"x [{unit}]")
     ax.set_ylabel(f"z [{unit}]" if axisymmetric else f"y [{unit}]")
     t_scale, t_unit = unit_for(t, _TIMES)
