@@ -57,9 +57,9 @@ def dx_levels(values, radius):
 
 STUDIES: dict[str, Study] = {
     "osc_water": Study("drop_oscillation.yaml", "water drop oscillating in air (Oh = 0.005, 10 t_c)",
-                       nx_levels((20, 30, 40), 0.5), ("period", "damping_rate", "escaped_particles", "spurious_speed_drop", "drop_speed")),
+                       nx_levels((20, 30, 40), 0.5), ("period", "damping_rate", "start_energy_ratio", "escaped_particles", "spurious_speed_drop", "drop_speed")),
     "osc_io": Study("drop_oscillation.yaml", "iso-octane drop oscillating in air (Oh = 0.006, 10 t_c)",
-                    nx_levels((20, 30, 40), 0.5), ("period", "damping_rate", "escaped_particles", "spurious_speed_drop", "drop_speed"),
+                    nx_levels((20, 30, 40), 0.5), ("period", "damping_rate", "start_energy_ratio", "escaped_particles", "spurious_speed_drop", "drop_speed"),
                     tuple(IO) + ("--set", "time.t_end=2.14e-2")),
     "rest_io": Study("drop_in_gas_rest.yaml", "iso-octane drop at rest (D = 50 um, uniform initial pressure, 10 t_c)",
                      nx_levels((20, 30, 40), 0.5), ("pressure_jump", "pressure_jump_end", "radius_error", "shape_deviation",
@@ -122,9 +122,9 @@ def order(e1: float, e2: float, n1: float, n2: float) -> float:
 def table(name: str) -> list[str]:
     s = STUDIES[name]
     rows = [f"### {s.title}", "",
-            "| resolution | particles per " + s.per + " | status | steps | wall [s] | "
+            "| resolution | particles per " + s.per + " | status | steps | wall [s] | fluid in pairs (max) | "
             + " | ".join(s.metrics) + " |",
-            "|---" * (4 + len(s.metrics)) + "|---|"]
+            "|---" * (5 + len(s.metrics)) + "|---|"]
     errors = {m: [] for m in s.metrics}
     for label, n, _ in s.levels:
         summ = summary(name, label)
@@ -148,8 +148,10 @@ def table(name: str) -> list[str]:
                 cells.append(f"{v['value']:.4g} (error {err:.3g})")
         steps = summ.get("steps", "") if summ else ""
         wall = f"{summ['wall_s']:.0f}" if summ and "wall_s" in summ else ""
+        paired = (summ or {}).get("guards", {}).get("fluid_paired_max")
+        paired = f"{100 * paired:.0f} %" if paired is not None else ""
         rows.append(f"| {label} | {n:.1f} | {status.split(':')[0] if isinstance(status, str) else status} "
-                    f"| {steps} | {wall} | " + " | ".join(cells) + " |")
+                    f"| {steps} | {wall} | {paired} | " + " | ".join(cells) + " |")
     ns = [n for _, n, _ in s.levels]
     order_cells = []
     for m in s.metrics:
@@ -159,7 +161,7 @@ def table(name: str) -> list[str]:
             continue
         ps = [order(e[i], e[i + 1], ns[i], ns[i + 1]) for i in range(len(e) - 1)]
         order_cells.append(", ".join("n/a" if math.isnan(p) else f"{p:.2f}" for p in ps))
-    rows.append("| observed order | | | | | " + " | ".join(order_cells) + " |")
+    rows.append("| observed order | | | | | | " + " | ".join(order_cells) + " |")
     return rows
 
 

@@ -8,7 +8,7 @@ import pytest
 from conftest import case_from, run_case_file
 from sphkit.plan import format_plan
 from sphkit_plugins.probes.drop_check import shape_metrics
-from sphkit_plugins.probes.drop_oscillation import anisotropy, decay_rate, period_from_crossings
+from sphkit_plugins.probes.drop_oscillation import anisotropy, decay_rate, period_from_crossings, start_energy_ratio
 
 
 def lattice(inside, dx: float, half: float) -> np.ndarray:
@@ -45,6 +45,18 @@ def test_oscillation_estimators_on_known_signals():
     assert math.isnan(period_from_crossings(t, still)[0])
     x = np.array([[1.0, 0.0], [-1.0, 0.0], [0.0, 0.5], [0.0, -0.5]])
     assert anisotropy(x, np.ones(4)) == pytest.approx((1 - 0.25) / (1 + 0.25))
+
+
+def test_start_energy_ratio_tells_a_clean_start_from_one_that_adds_energy():
+    """A start at the round shape with the imposed flow (e ~ sin, all energy kinetic at the
+    crossings) reads 1; the same with the kinetic energy doubled after the start reads 2."""
+    t = np.linspace(0.0, 10.0, 4001)
+    w = 2 * np.pi / 2.5
+    e = 0.1 * np.sin(w * t)
+    ke = np.cos(w * t) ** 2
+    assert start_energy_ratio(t, e, ke) == pytest.approx(1.0, abs=1e-3)
+    assert start_energy_ratio(t, e, np.where(t > 0.1, 2.0, 1.0) * ke) == pytest.approx(2.0, abs=2e-3)
+    assert math.isnan(start_energy_ratio(t, e, np.zeros_like(t)))  # a drop started at rest
 
 
 def test_interface_repulsion_follows_the_scene(case_raw):

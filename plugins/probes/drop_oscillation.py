@@ -5,7 +5,11 @@ The deformation is the mass-weighted second-moment anisotropy of the drop about 
     e(t) = (<dx^2> - <dy^2>) / (<dx^2> + <dy^2>),
 
 a sum over every drop particle (no single particle decides it). Its zero crossings give the
-period; the peaks of |e| give the damping rate. (Escaped particles: analysis.drop_check.) Reference (R from the drop's own area or
+period; the peaks of |e| give the damping rate. `start_energy_ratio` is the drop's kinetic
+energy where e first crosses zero after its first peak (the shape is round again: the energy
+is all kinetic) over its kinetic energy at the start: 1 less the viscous loss if the start
+adds nothing (a drop cut from a lattice with a uniform pressure releases surface energy: 2.0
+measured with the cubic spline at 10 per D, docs/interface.md). (Escaped particles: analysis.drop_check.) Reference (R from the drop's own area or
 volume, sum m/rho):
 
     2D (a cylinder):   omega^2 = n (n^2 - 1) sigma / ((rho_l + rho_g) R^3)
@@ -61,6 +65,23 @@ def period_from_crossings(t: np.ndarray, e: np.ndarray) -> tuple[float, int]:
     return float(2.0 * (tc[-1] - tc[0]) / (len(tc) - 1)), len(tc)
 
 
+def start_energy_ratio(t: np.ndarray, e: np.ndarray, ke: np.ndarray) -> float:
+    """ke where e first changes sign after its first peak (|e| above half its largest value),
+    interpolated, over ke[0]; nan if e never gets there or ke[0] is 0."""
+    if ke.size < 3 or not ke[0] > 0.0:
+        return float("nan")
+    big = np.nonzero(np.abs(e) > 0.5 * np.max(np.abs(e)))[0]
+    if big.size == 0:
+        return float("nan")
+    s = np.sign(e[big[0]:])
+    cut = np.nonzero(s[:-1] * s[1:] < 0)[0]
+    if cut.size == 0:
+        return float("nan")
+    i = big[0] + cut[0]
+    w = e[i] / (e[i] - e[i + 1])
+    return float(((1.0 - w) * ke[i] + w * ke[i + 1]) / ke[0])
+
+
 def decay_rate(t: np.ndarray, e: np.ndarray) -> float:
     """Fitted exponential rate of the peaks of |e| between zero crossings; nan if < 2 peaks."""
     s = np.sign(e)
@@ -91,6 +112,7 @@ class DropOscillation(Physics):
         self.axi = bool(getattr(getattr(sim, "scene", None), "axisymmetric", False))
         self.t: list[float] = []
         self.e: list[float] = []
+        self.ke: list[float] = []
         self.after_step(sim)
 
     def _drop(self, sim):
@@ -103,6 +125,7 @@ class DropOscillation(Physics):
         self.t.append(sim.t)
         shape = anisotropy_axisymmetric if self.axi else anisotropy
         self.e.append(shape(P["x"][sel], P["m"][sel]))
+        self.ke.append(0.5 * float(np.sum(P["m"][sel] * np.sum(P["u"][sel] ** 2, axis=1))))
 
     def reference(self, sim) -> tuple[float, float, float]:
         """(R from the drop's own volume, omega, gamma) of the theory above."""
@@ -130,21 +153,26 @@ class DropOscillation(Physics):
         period_ref = 2.0 * math.pi / omega
         period, crossings = period_from_crossings(t, e)
         rate = decay_rate(t, e)
+        ratio = start_energy_ratio(t, e, np.array(self.ke))
         return {
             "period": {"value": period, "reference": period_ref,
                        "error": abs(period - period_ref) / period_ref, "tolerance": cfg.period_tolerance},
             "damping_rate": {"value": rate, "reference": gamma,
                              "error": abs(rate - gamma) / gamma if gamma > 0 else float("nan"),
                              "tolerance": float("nan")},
+            "start_energy_ratio": {"value": ratio, "reference": 1.0, "error": abs(ratio - 1.0),
+                                   "tolerance": float("nan")},
             "zero_crossings": {"value": crossings, "reference": float("nan"), "error": float("nan"),
                                "tolerance": float("nan")},
         }
 
     def series_axes(self, sim):
-        return SeriesAxes(units={"anisotropy": "-"}, labels={"anisotropy": "deformation e"})
+        per = "" if self.axi or sim.dim == 3 else "/m"
+        return SeriesAxes(units={"anisotropy": "-", "drop_kinetic_energy": f"J{per}"},
+                          labels={"anisotropy": "deformation e", "drop_kinetic_energy": "the drop's kinetic energy"})
 
     def series(self):
-        return {"t": np.array(self.t), "anisotropy": np.array(self.e)}
+        return {"t": np.array(self.t), "anisotropy": np.array(self.e), "drop_kinetic_energy": np.array(self.ke)}
 
 
 @hookimpl
