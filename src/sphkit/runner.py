@@ -218,7 +218,10 @@ def _run(plan: Plan, out: Path, quiet: bool, state: dict | None = None, callback
             if tc.max_steps and sim.step >= tc.max_steps:
                 status, message = "stopped", f"reached time.max_steps = {tc.max_steps}"
                 break
-            t_stop = min(snaps.next, pics_due.next, tc.t_end)
+            # outputs are written at the first step at or past their time and never shorten a
+            # step: output.snapshots / pictures must not change the trajectory (the water drop's
+            # damping rate moved by 2x between pictures 3 and 1 when they did, docs/interface.md)
+            t_stop = tc.t_end
             ts = time.perf_counter()
             finite = sim.advance(t_stop)
             step_times.append(time.perf_counter() - ts)
