@@ -79,17 +79,21 @@ def snapshot(path: Path, particles, phase_names: list[str], t: float, color_by: 
         particles = _Mirrored(particles)
     x = particles["x"]
     fluid = particles["mobile"] == 1
-    fig, ax = plt.subplots(figsize=(6.4, 5.2), dpi=110)
     xy = x if x.shape[1] >= 2 else np.column_stack([x[:, 0], np.zeros(len(x))])
-    ax.set_aspect("equal")
     if view is not None:
         inside = ((xy[:, 0] >= view[0][0]) & (xy[:, 0] <= view[1][0])
                   & (xy[:, 1] >= view[0][1]) & (xy[:, 1] <= view[1][1]))
         particles = _Selected(particles, np.nonzero(inside)[0])
         x, xy, fluid = particles["x"], xy[inside], fluid[inside]
-        span = max(view[1][0] - view[0][0], view[1][1] - view[0][1], dx)
+        wide, tall = view[1][0] - view[0][0], view[1][1] - view[0][1]
     else:
-        span = max(np.ptp(xy[:, 0]), np.ptp(xy[:, 1]), dx)
+        wide, tall = np.ptp(xy[:, 0]), np.ptp(xy[:, 1])
+    span = max(wide, tall, dx)
+    # the figure's height follows the frame's shape (a wide impact scene had blank bands above
+    # and below it)
+    height = float(np.clip(1.6 + 4.6 * max(tall, dx) / max(wide, dx), 2.6, 5.2))
+    fig, ax = plt.subplots(figsize=(6.4, height), dpi=110)
+    ax.set_aspect("equal")
     scale, unit = unit_for(span)
     xy = xy * scale
     span *= scale
