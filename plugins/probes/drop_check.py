@@ -195,7 +195,7 @@ class DropCheck(Physics):
         return out
 
     def series_axes(self, sim):
-        per = "/m" if sim.dim == 2 and not getattr(sim.scene, "axisymmetric", False) else ""
+        per = "/m" if sim.dim == 2 and not sim.scene.axisymmetric else ""
         return SeriesAxes(units={"kinetic_energy": f"J{per}", "max_speed": "m/s", "pressure_jump": "Pa"},
                           labels={"kinetic_energy": "kinetic energy", "max_speed": "largest speed",
                                   "pressure_jump": "pressure jump"})

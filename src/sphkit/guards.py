@@ -13,7 +13,7 @@ liquid in tension, docs/impact.md), and a background pressure above the largest 
 swing (rho c U at an impact) keeps the fluid out of it. That warning only with several fluid
 phases: a single-phase free surface is held at p = 0 and dips below it as a matter of course
 (the dam break at a/10: 89 % of the water at p < 0 in one snapshot, its front within 5 % of
-the experiment). And the share of the fluid in pairs: particles with a fluid neighbour nearer
+the experiment). And, every `PAIR_EVERY` steps, the share of the fluid in pairs: particles with a fluid neighbour nearer
 than `PAIR_DISTANCE` of their own spacing (m/rho)^(1/dim) (a lattice's nearest neighbour sits
 at 1, a hexagonal arrangement's at 1.07; a pair at about 0.5): a pair acts as one particle,
 so the run has half the resolution it claims. Measured with the cubic spline at h = 1.3 dx
@@ -86,6 +86,9 @@ def tension_share(p, mobile):
 PAIR_WARN = 0.1
 #: two fluid particles nearer than this fraction of the smaller one's spacing are a pair
 PAIR_DISTANCE = 0.6
+#: steps between pairing counts (pairs form over hundreds of steps; counted every step the
+#: pass cost 2.5 % of the 16-per-D impact's step: 0.55 of 22 ms)
+PAIR_EVERY = 10
 
 
 @njit(cache=True)
@@ -188,7 +191,8 @@ class Guards:
                                "above the largest pressure swing (about rho c U where a fluid hits a wall)")
                 self.max_tension = self.tension
         nb = sim.nbrs
-        if nb.offsets is not None and nb.offsets.size == P.n + 1:
+        pairs_current = nb.offsets is not None and nb.offsets.size == P.n + 1
+        if pairs_current and sim.step % PAIR_EVERY == 0:
             mass = P["m_planar"] if "m_planar" in P else P["m"]  # axisymmetric: the planar mass
             self.paired = paired_share(nb.offsets, nb.idx, nb.r, P["mobile"], mass, P["rho"], sim.dim,
                                        PAIR_DISTANCE)
@@ -200,7 +204,7 @@ class Guards:
                                "spline pairs under a background pressure (measured); resolution.kernel: "
                                "wendland_c2 did not")
                 self.max_paired = self.paired
-        if sim.scene.n_wall and nb.offsets is not None and nb.offsets.size == P.n + 1:
+        if sim.scene.n_wall and pairs_current:
             self.in_walls = inside_walls(nb.offsets, nb.idx, nb.r, P["mobile"], WALL_DEPTH * sim.dx)
             if self.in_walls > self.max_in_walls:
                 if self.max_in_walls == 0:

@@ -165,8 +165,9 @@ def series_plot(path: Path, name: str, series: dict[str, np.ndarray], axes=None)
         unit_of = {k: axes.units.get(k, k) for k, _ in lines}
         label_of = axes.labels
     panels = list(dict.fromkeys(unit_of.values())) or [""]
-    fig, ax = plt.subplots(len(panels), 1, figsize=(6.4, 1.2 + (2.3 if len(panels) < 4 else 1.8) * len(panels)), dpi=110, sharex=True,
-                           squeeze=False)
+    panel_height = 2.3 if len(panels) < 4 else 1.8
+    fig, ax = plt.subplots(len(panels), 1, figsize=(6.4, 1.2 + panel_height * len(panels)), dpi=110,
+                           sharex=True, squeeze=False)
     ax = ax[:, 0]
     for k, x in lines:
         ax[panels.index(unit_of[k])].plot(x * t_scale, series[k], label=label_of.get(k, k))
