@@ -169,7 +169,7 @@ def test_curvature_of_a_lattice_drop_in_2d_and_3d(dim):
     assert np.mean(kappa) == pytest.approx((dim - 1) / R, rel=0.10)
 
 
-def lattice_circle(n_per_R: int, **surface_tension):
+def lattice_circle(n_per_R: int, kernel: str = "cubic_spline", **surface_tension):
     """A water circle of radius R = 0.1 mm cut from a periodic lattice in air, after one evaluation."""
     from sphkit.simulation import Simulation
 
@@ -178,7 +178,7 @@ def lattice_circle(n_per_R: int, **surface_tension):
     L = R + 6 * dx
     box = {"lo": [-L, -L], "hi": [L, L]}
     raw = {"name": "lattice_circle", "dimension": 2, "domain": {**box, "periodic": [True, True]},
-           "resolution": {"dx": dx, "h_over_dx": 1.3, "kernel": "cubic_spline"},
+           "resolution": {"dx": dx, "h_over_dx": 1.3, "kernel": kernel},
            "materials": {"pair": "water/air"}, "phases": {"liquid": {"mu": 0.2}, "gas": {}},
            "bodies": [{"shape": "box", **box, "phase": "gas"},
                       {"shape": "circle", "center": [0.0, 0.0], "radius": R, "phase": "liquid"}],
@@ -211,6 +211,40 @@ def test_corrected_colour_gradient_integrates_to_the_jump_at_first_order():
     assert abs(corrected[1] - 1) < 0.02
     for c, p in zip(corrected, plain):
         assert p - c == pytest.approx(0.0105, abs=0.002)                # the kernel sum, not resolution
+
+
+def test_carried_share_of_the_colour_gradient():
+    """`surface_force_share` (summary.json): the share of sum V |g| on the particles that carry the
+    force. On a lattice circle the thresholded band leaves the second layer out: measured 0.937 /
+    0.935 (cubic spline) and 0.960 / 0.959 (Wendland C2) at 10 / 20 per R; the band carries all
+    of it. A share that counted every particle with a gradient would read 1 for both."""
+    from sphkit_plugins.physics.surface_tension import carried_share
+
+    def share(sim) -> float:
+        P = sim.particles
+        return carried_share(P["m"], P["rho"], P["mobile"], P["st_grad"], P["st_kappa"])
+
+    for kernel in ("cubic_spline", "wendland_c2"):
+        for n in (10, 20):
+            assert 0.90 < share(lattice_circle(n, kernel=kernel)) < 0.975
+        assert share(lattice_circle(10, kernel=kernel, force_band="band")) == pytest.approx(1.0, abs=1e-12)
+
+
+def test_redistributed_band_carries_the_whole_colour_gradient():
+    """`force_band: redistributed` hands each non-carrier's V |g| to its interface neighbours: the
+    carriers' kappa is scaled so that sum V |g| (kappa / kappa_own) over them is the sum over every
+    particle with a gradient, exactly (each non-carrier on a lattice circle has a carrier neighbour).
+    A scaling by the local ratio of the gradient to its carried part (a Shepard estimate, tried
+    first) gives 1.014 of the 1/0.960 = 1.042 needed (Wendland C2, 10 per R), and fails."""
+    for kernel in ("cubic_spline", "wendland_c2"):
+        own = lattice_circle(10, kernel=kernel).particles
+        P = lattice_circle(10, kernel=kernel, force_band="redistributed").particles
+        carries = own["st_kappa"] != 0
+        assert np.array_equal(carries, P["st_kappa"] != 0)
+        weight = P["m"] / P["rho"] * np.linalg.norm(P["st_grad"], axis=1)
+        scale = P["st_kappa"][carries] / own["st_kappa"][carries]
+        assert scale.min() >= 1.0 and scale.max() > 1.05                 # some carriers take a share
+        assert (weight[carries] * scale).sum() == pytest.approx(weight.sum(), rel=1e-12)
 
 
 def test_interface_depth_of_a_lattice_circle():

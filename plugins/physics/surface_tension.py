@@ -34,6 +34,10 @@ from pydantic import Field as F
 from sphkit.api import Field, PairTerm, PhaseProperty, Physics, PluginConfig, hookimpl, w_self
 
 
+#: steps between two samples of the carried share of the colour gradient (a diagnostic)
+SHARE_EVERY = 20
+
+
 class SurfaceTensionConfig(PluginConfig):
     contact_angle: float | None = F(None, gt=0.0, lt=180.0,
                                     description="static contact angle at walls [deg], inside the liquid; none: no wetting model")
@@ -50,10 +54,11 @@ class SurfaceTensionConfig(PluginConfig):
         False, description="kappa/(1 + kappa d), d the particle's depth below the smoothed colour's 1/2 level: "
                            "the curvature of the interface, not of the particle's own level surface (the force "
                            "sits on the liquid side, at r < R)")
-    force_band: str = F("interface", pattern="^(interface|band)$",
+    force_band: str = F("interface", pattern="^(interface|band|redistributed)$",
                         description="interface: the force on the particles above normal_threshold only; band: on "
                                     "every particle with a colour gradient, kappa below the threshold the mean "
-                                    "of the interface neighbours'")
+                                    "of the interface neighbours'; redistributed: on the interface particles, each "
+                                    "of the others' share of the colour gradient handed to its interface neighbours")
     axis_blend: float = F(2.0, ge=0.0, le=4.0,
                           description="axisymmetric runs: -n_r/r is blended with -dn_r/dr nearer the axis than "
                                       "axis_blend h (0: plain -n_r/r)")
@@ -392,6 +397,83 @@ def force_on_band(a, acc, dim, rho, phase, st_valid, st_grad, st_kappa, rate_u, 
     _add_force(a, st_kappa[a], dim, rho, phase, st_grad, rate_u, sigma, colour, liquid_only)
 
 
+@njit(inline="always")
+def _weight(a, dim, m, rho, st_grad):
+    """V_a |g_a|: a particle's part of the colour gradient's integral."""
+    gg = 0.0
+    for d in range(dim):
+        gg += st_grad[a, d] * st_grad[a, d]
+    return m[a] / rho[a] * math.sqrt(gg)
+
+
+@njit(inline="always")
+def not_carrying_with_gradient(a, dim, st_grad, st_kappa):
+    """A particle with a colour gradient that does not carry the force (kappa 0: below the threshold)."""
+    if st_kappa[a] != 0.0:
+        return False
+    for d in range(dim):
+        if st_grad[a, d] != 0.0:
+            return True
+    return False
+
+
+@njit(inline="always")
+def carrier_sums(a, b, w, dim, m, rho, st_grad, st_kappa):
+    """sum W V_b |g_b| over the carrying neighbours b of a particle that does not carry the force."""
+    if st_kappa[b] == 0.0:
+        return 0.0
+    return w * _weight(b, dim, m, rho, st_grad)
+
+
+@njit(inline="always")
+def store_carrier_sum(a, acc, st_spread):
+    """st_spread: the denominator of how a non-carrier's gradient is shared among its carriers."""
+    st_spread[a] = acc[0]
+
+
+@njit(inline="always")
+def received_sums(a, b, w, dim, m, rho, st_grad, st_kappa, st_spread):
+    """sum W V_b |g_b| / D_b over the non-carrying neighbours b (D_b their carrier sums)."""
+    if st_kappa[b] != 0.0 or st_spread[b] <= 0.0:
+        return 0.0
+    return w * _weight(b, dim, m, rho, st_grad) / st_spread[b]
+
+
+@njit(inline="always")
+def force_redistributed(a, acc, dim, m, rho, phase, st_grad, st_kappa, rate_u, sigma, colour, liquid_only):
+    """force_band redistributed: each non-carrier's V |g| is shared among its carrying neighbours a in
+    proportion to W V_a |g_a|, so a carrier's kappa is scaled by 1 + sum_b W V_b |g_b| / D_b. The sum of
+    V |g| over the carriers, scaled, is then the sum over every particle with a carrying neighbour:
+    the force integrates to sigma kappa times the whole gradient, applied along the carriers' reliable
+    normals (the band puts it on the noisy low-gradient particles instead)."""
+    if st_kappa[a] == 0.0:
+        return
+    st_kappa[a] *= 1.0 + acc[0]
+    _add_force(a, st_kappa[a], dim, rho, phase, st_grad, rate_u, sigma, colour, liquid_only)
+
+
+@njit(cache=True)
+def carried_share(m, rho, mobile, st_grad, st_kappa) -> float:
+    """sum V |g| over the particles that carry the force (kappa != 0) over the sum over all: the
+    share of the colour gradient's integral that the surface force is applied with (1 for the
+    band; below 1 the force, and so the Laplace jump, is short by about that factor). nan
+    where no particle has a gradient."""
+    n, dim = st_grad.shape
+    carried = 0.0
+    total = 0.0
+    for a in range(n):
+        if not mobile[a]:
+            continue
+        gg = 0.0
+        for d in range(dim):
+            gg += st_grad[a, d] * st_grad[a, d]
+        w = m[a] / rho[a] * math.sqrt(gg)
+        total += w
+        if st_kappa[a] != 0.0:
+            carried += w
+    return carried / total if total > 0.0 else math.nan
+
+
 @njit(cache=True)
 def remove_net_force(rate_u, m, rho, phase, mobile, st_grad, st_kappa, colour, sigma, liquid_only):
     """Subtract sum_a V_a sigma kappa_a g_a (the net of the surface force) from the particles that
@@ -453,7 +535,9 @@ class SurfaceTension(Physics):
                 Field("st_valid", dtype="int8", doc="1: on the interface (|n| h > normal_threshold)"),
                 Field("st_kappa", doc="interface curvature [1/m]")] + (
                 [Field("st_depth", doc="depth below the smoothed colour's 1/2 level along the normal [m]")]
-                if self._moments() else [])
+                if self._moments() else []) + (
+                [Field("st_spread", doc="below the threshold: sum W V |g| of the interface neighbours [1/m]")]
+                if self.config.force_band == "redistributed" else [])
 
     def _moments(self) -> bool:
         """Whether the normals pass also sums the kernel moment and the smoothed colour."""
@@ -466,6 +550,8 @@ class SurfaceTension(Physics):
         self.cos_t, self.sin_t = math.cos(theta), math.sin(theta)
         sim.shared["contact_angle_deg"] = self.config.contact_angle  # None: no wetting model
         self._zero_net = self.zero_net_force(sim.scene)[0]
+        self.shares: list[tuple[float, float]] = []  # (t, carried_share), every SHARE_EVERY steps
+        self.steps = 0
 
     def pair_terms(self, scene):
         if self.config.zero_net_force and scene.axisymmetric:  # here, so that `sphkit check` says it
@@ -490,7 +576,14 @@ class SurfaceTension(Physics):
                                   finish=hoop_curvature, only=on_interface, writes=("st_kappa",),
                                   args=("r_axis",)))
         force_args = ("sigma", "colour", "liquid_only")
-        if self.config.force_band == "band":
+        if self.config.force_band == "redistributed":
+            terms.append(PairTerm("carrier_sums", "fluid-fluid", pair=carrier_sums, sums=1,
+                                  only=not_carrying_with_gradient, finish=store_carrier_sum,
+                                  writes=("st_spread",)))
+            terms.append(PairTerm("surface_force", "fluid-fluid", pair=received_sums, sums=1,
+                                  only=on_interface, finish=force_redistributed,
+                                  writes=("st_kappa", "rate:u"), args=force_args))
+        elif self.config.force_band == "band":
             terms.append(PairTerm("surface_force", "fluid-fluid", pair=band_curvature_sums, sums=2,
                                   only=below_threshold_with_gradient, finish=force_on_band,
                                   writes=("st_kappa", "rate:u"), args=force_args))
@@ -520,6 +613,23 @@ class SurfaceTension(Physics):
             remove_net_force(P.rate("u"), P["m"], P["rho"], P["phase"], P["mobile"],
                              P["st_grad"], P["st_kappa"], self.colour, self.sigma,
                              self.config.weighting == "liquid")
+
+    def after_step(self, sim):
+        """Sample the carried share of the colour gradient (a diagnostic; the fields are this plugin's)."""
+        if self.steps % SHARE_EVERY == 0:
+            P = sim.particles
+            self.shares.append((sim.t, carried_share(P["m"], P["rho"], P["mobile"], P["st_grad"], P["st_kappa"])))
+        self.steps += 1
+
+    def diagnostics(self, sim):
+        """`surface_force_share`: the carried share averaged over the run's second half (reference 1,
+        informational: the curvature's own error can offset it; docs/interface.md "Pairing")."""
+        if not self.shares:
+            return {}
+        t, share = np.array(self.shares).T
+        value = float(np.nanmean(share[t >= 0.5 * t[-1]]))
+        return {"surface_force_share": {"value": value, "reference": 1.0, "error": abs(1.0 - value),
+                                        "tolerance": float("nan")}}
 
     def pair_args(self, sim):
         return {"colour": self.colour, "heavy": self.config.weighting in ("heavy", "liquid"),
