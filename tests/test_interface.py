@@ -8,7 +8,8 @@ import pytest
 from conftest import case_from, run_case_file
 from sphkit.plan import format_plan
 from sphkit_plugins.probes.drop_check import shape_metrics
-from sphkit_plugins.probes.drop_oscillation import anisotropy, decay_rate, period_from_crossings, start_energy_ratio
+from sphkit_plugins.probes.drop_oscillation import (anisotropy, decay_rate, period_from_crossings,
+                                                     start_energy_ratio, turning_energy_ratio)
 
 
 def lattice(inside, dx: float, half: float) -> np.ndarray:
@@ -57,6 +58,18 @@ def test_start_energy_ratio_tells_a_clean_start_from_one_that_adds_energy():
     assert start_energy_ratio(t, e, ke) == pytest.approx(1.0, abs=1e-3)
     assert start_energy_ratio(t, e, np.where(t > 0.1, 2.0, 1.0) * ke) == pytest.approx(2.0, abs=2e-3)
     assert math.isnan(start_energy_ratio(t, e, np.zeros_like(t)))  # a drop started at rest
+
+
+def test_turning_energy_ratio_tells_a_clean_mode_from_a_noisy_drop():
+    """The mode's kinetic energy cos^2 is 0 at the turning points: ratio 0; with a noise floor of
+    half the mode's largest kinetic energy added, (0.5) / (1.5) = 1/3."""
+    t = np.linspace(0.0, 10.0, 4001)
+    w = 2 * np.pi / 2.5
+    e = 0.1 * np.sin(w * t)
+    ke = np.cos(w * t) ** 2
+    assert turning_energy_ratio(e, ke) == pytest.approx(0.0, abs=1e-4)
+    assert turning_energy_ratio(e, ke + 0.5) == pytest.approx(1.0 / 3.0, abs=1e-3)
+    assert math.isnan(turning_energy_ratio(0.01 * np.exp(-t), ke))  # no oscillation
 
 
 def test_interface_repulsion_follows_the_scene(case_raw):

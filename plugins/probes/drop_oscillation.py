@@ -9,7 +9,9 @@ period; the peaks of |e| give the damping rate. `start_energy_ratio` is the drop
 energy where e first crosses zero after its first peak (the shape is round again: the energy
 is all kinetic) over its kinetic energy at the start: 1 less the viscous loss if the start
 adds nothing (a drop cut from a lattice with a uniform pressure releases surface energy: 2.0
-measured with the cubic spline at 10 per D, docs/interface.md). (Escaped particles: analysis.drop_check.) Reference (R from the drop's own area or
+measured with the cubic spline at 10 per D, docs/interface.md). `turning_energy_ratio`: the
+kinetic energy at the turning points (peaks of |e|) over that at the crossings, 0 for a clean
+mode (the period and decay can look right in a drop that is mostly noise). (Escaped particles: analysis.drop_check.) Reference (R from the drop's own area or
 volume, sum m/rho):
 
     2D (a cylinder):   omega^2 = n (n^2 - 1) sigma / ((rho_l + rho_g) R^3)
@@ -80,6 +82,22 @@ def start_energy_ratio(t: np.ndarray, e: np.ndarray, ke: np.ndarray) -> float:
     i = big[0] + cut[0]
     w = e[i] / (e[i] - e[i + 1])
     return float(((1.0 - w) * ke[i] + w * ke[i + 1]) / ke[0])
+
+
+def turning_energy_ratio(e: np.ndarray, ke: np.ndarray) -> float:
+    """Mean kinetic energy at the peaks of |e| (the turning points: a clean mode-2 oscillation holds
+    its energy as surface energy there) over the mean at the zero crossings of e (all kinetic),
+    after the first crossing; 0 for a clean oscillation, toward 1 when the drop's kinetic energy is
+    mostly motion that is not the mode (noise, other modes). nan with fewer than 3 crossings."""
+    s = np.sign(e)
+    cuts = np.nonzero(s[:-1] * s[1:] < 0)[0]
+    if len(cuts) < 3:
+        return float("nan")
+    at_peaks = [ke[i0 + int(np.argmax(np.abs(e[i0:i1 + 1])))] for i0, i1 in zip(cuts[:-1], cuts[1:])]
+    w = e[cuts] / (e[cuts] - e[cuts + 1])
+    at_crossings = (1.0 - w) * ke[cuts] + w * ke[cuts + 1]
+    mean_crossing = float(np.mean(at_crossings))
+    return float(np.mean(at_peaks)) / mean_crossing if mean_crossing > 0.0 else float("nan")
 
 
 def decay_rate(t: np.ndarray, e: np.ndarray) -> float:
@@ -154,6 +172,7 @@ class DropOscillation(Physics):
         period, crossings = period_from_crossings(t, e)
         rate = decay_rate(t, e)
         ratio = start_energy_ratio(t, e, np.array(self.ke))
+        turning = turning_energy_ratio(e, np.array(self.ke))
         return {
             "period": {"value": period, "reference": period_ref,
                        "error": abs(period - period_ref) / period_ref, "tolerance": cfg.period_tolerance},
@@ -162,6 +181,8 @@ class DropOscillation(Physics):
                              "tolerance": float("nan")},
             "start_energy_ratio": {"value": ratio, "reference": 1.0, "error": abs(ratio - 1.0),
                                    "tolerance": float("nan")},
+            "turning_energy_ratio": {"value": turning, "reference": 0.0, "error": turning,
+                                     "tolerance": float("nan")},
             "zero_crossings": {"value": crossings, "reference": float("nan"), "error": float("nan"),
                                "tolerance": float("nan")},
         }

@@ -71,6 +71,16 @@ class TimeControl(Strict):
     dt_max: PositiveFloat | None = Field(None, description="upper bound on an auto step [s]")
     cfl: float = Field(1.0, gt=0.0, le=2.0, description="multiplier on every plugin dt limit")
     max_steps: int | None = Field(None, ge=1, description="stop after this many steps")
+    settle_steps: int = Field(0, ge=0, le=1_000_000,
+                              description="steps run at rest before t = 0 (every velocity zeroed after each, "
+                                          "no probes) so that a drop cut from a lattice starts settled; then "
+                                          "the bodies' values are evaluated at the settled positions "
+                                          "(sphkit.settle). 0: start from the lattice")
+    settle_damping: float = Field(0.02, gt=0.0, le=1.0,
+                                  description="share of every velocity removed after each settling step: about "
+                                              "2 omega dt damps a mode of angular frequency omega critically "
+                                              "(1: velocities zeroed, which settles the slow modes, a drop's "
+                                              "breathing under its Laplace pressure, far too slowly)")
     min_dt_ratio: float = Field(1e-4, gt=0.0, lt=1.0,
                                 description="stop as unstable if dt falls below this fraction of the first dt")
     progress_s: float = Field(2.0, gt=0.0, description="seconds between progress lines")

@@ -17,6 +17,7 @@ from .guards import Guards
 from .output.hdf5 import ResultFile, versions
 from .output.xdmf import write_xdmf
 from .plan import Plan
+from .settle import settled_plan
 from .simulation import Simulation
 
 
@@ -162,6 +163,11 @@ def run_plan(plan: Plan, out: Path, overwrite: bool = False, quiet: bool = False
 def _run(plan: Plan, out: Path, quiet: bool, state: dict | None = None, callback=None) -> RunResult:
     case = plan.case
     wall0 = time.perf_counter()
+    if state is None and case.time.settle_steps:
+        plan = settled_plan(plan, case.time.settle_steps, case.time.settle_damping)
+        if not quiet:
+            print(f"sphkit: settled {case.time.settle_steps} steps at rest ({time.perf_counter() - wall0:.1f} s)",
+                  file=sys.stderr)
     sim = Simulation(plan)
     sim.setup()
     pics = out / "pictures"

@@ -136,19 +136,30 @@ def build_layout(case) -> Layout:
         phases.append(np.full(n, phase_names.index(b.phase or phase_names[0]), np.int32))
         mobiles.append(np.full(n, 1 if b.role == "fluid" else 0, np.int8))
         bodies.append(np.full(n, i, np.int32))
-        given = dict(b.fields)
-        if b.pressure is not None:
-            given["p"] = b.pressure
-        if b.temperature is not None:
-            given["T"] = b.temperature
-        for name, expr in given.items():
-            values.setdefault(name, []).append((count, evaluate(expr, pts, params, f"bodies.{i}.{name}")))
-        if b.velocity is not None:
-            u = np.stack([evaluate(e, pts, params, f"bodies.{i}.velocity.{a}")
-                          for a, e in enumerate(b.velocity)], axis=1)
-            values.setdefault("u", []).append((count, u))
+        for name, v in body_values(b, pts, params, f"bodies.{i}").items():
+            values.setdefault(name, []).append((count, v))
         count += n
     x = np.concatenate(xs)
+    return Layout(x, np.concatenate(phases), np.concatenate(mobiles), np.concatenate(bodies),
+                  _assemble(values, count))
+
+
+def body_values(body, pts: np.ndarray, params: dict, where: str) -> dict[str, np.ndarray]:
+    """The values a body gives its particles at positions pts (fields, p, T, u), by field name."""
+    given = dict(body.fields)
+    if body.pressure is not None:
+        given["p"] = body.pressure
+    if body.temperature is not None:
+        given["T"] = body.temperature
+    out = {name: evaluate(expr, pts, params, f"{where}.{name}") for name, expr in given.items()}
+    if body.velocity is not None:
+        out["u"] = np.stack([evaluate(e, pts, params, f"{where}.velocity.{a}")
+                             for a, e in enumerate(body.velocity)], axis=1)
+    return out
+
+
+def _assemble(values: dict[str, list[tuple[int, np.ndarray]]], count: int) -> dict[str, np.ndarray]:
+    """Per-field arrays over all particles from (first index, values) chunks; nan where unset."""
     initial = {}
     for name, chunks in values.items():
         shape = (count,) + chunks[0][1].shape[1:]
@@ -156,7 +167,25 @@ def build_layout(case) -> Layout:
         for start, v in chunks:
             arr[start:start + v.shape[0]] = v
         initial[name] = arr
-    return Layout(x, np.concatenate(phases), np.concatenate(mobiles), np.concatenate(bodies), initial)
+    return initial
+
+
+def moved_layout(case, layout: Layout, x: np.ndarray, pressure: np.ndarray) -> Layout:
+    """The layout with its particles at positions x, the bodies' values evaluated there and the
+    pressure given (a settled start: sphkit.settle)."""
+    params = dict(case.parameters)
+    values: dict[str, list[tuple[int, np.ndarray]]] = {}
+    n = x.shape[0]
+    for i, b in enumerate(case.bodies):
+        idx = np.nonzero(layout.body == i)[0]
+        if idx.size == 0:
+            continue
+        for name, v in body_values(b, x[idx], params, f"bodies.{i}").items():
+            arr = values.setdefault(name, [(0, np.full((n,) + v.shape[1:], np.nan))])[0][1]
+            arr[idx] = v
+    initial = _assemble(values, n)
+    initial["p"] = np.where(layout.mobile == 1, pressure, initial.get("p", np.full(n, np.nan)))
+    return Layout(x, layout.phase, layout.mobile, layout.body, initial)
 
 
 def wall_temperatures(layout, fluid: np.ndarray) -> np.ndarray:
