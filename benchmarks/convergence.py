@@ -57,9 +57,12 @@ def dx_levels(values, radius):
 
 STUDIES: dict[str, Study] = {
     "osc_water": Study("drop_oscillation.yaml", "water drop oscillating in air (Oh = 0.005, 10 t_c)",
-                       nx_levels((20, 30, 40), 0.5), ("period", "damping_rate", "start_energy_ratio", "escaped_particles", "spurious_speed_drop", "drop_speed")),
+                       nx_levels((20, 30, 40), 0.5), ("period", "damping_rate", "turning_energy_ratio", "start_energy_ratio", "escaped_particles", "spurious_speed_drop", "drop_speed")),
+    "osc_water_viscous": Study("drop_oscillation.yaml", "water drop ten times more viscous oscillating in air (Oh = 0.05, 10 t_c; a mode above the spurious currents)",
+                               nx_levels((20, 30, 40), 0.5), ("period", "damping_rate", "turning_energy_ratio", "start_energy_ratio", "escaped_particles", "spurious_speed_drop", "drop_speed"),
+                               ("--set", "phases.liquid.mu=0.01")),
     "osc_io": Study("drop_oscillation.yaml", "iso-octane drop oscillating in air (Oh = 0.006, 10 t_c)",
-                    nx_levels((20, 30, 40), 0.5), ("period", "damping_rate", "start_energy_ratio", "escaped_particles", "spurious_speed_drop", "drop_speed"),
+                    nx_levels((20, 30, 40), 0.5), ("period", "damping_rate", "turning_energy_ratio", "start_energy_ratio", "escaped_particles", "spurious_speed_drop", "drop_speed"),
                     tuple(IO) + ("--set", "time.t_end=2.14e-2")),
     "rest_io": Study("drop_in_gas_rest.yaml", "iso-octane drop at rest (D = 50 um, uniform initial pressure, 10 t_c)",
                      nx_levels((20, 30, 40), 0.5), ("pressure_jump", "pressure_jump_end", "surface_force_share", "radius_error", "shape_deviation",
