@@ -72,7 +72,7 @@ class TimeControl(Strict):
     cfl: float = Field(1.0, gt=0.0, le=2.0, description="multiplier on every plugin dt limit")
     max_steps: int | None = Field(None, ge=1, description="stop after this many steps")
     settle_steps: int = Field(0, ge=0, le=1_000_000,
-                              description="steps run at rest before t = 0 (every velocity zeroed after each, "
+                              description="steps run from rest before t = 0 (velocities damped after each step, "
                                           "no probes) so that a drop cut from a lattice starts settled; then "
                                           "the bodies' values are evaluated at the settled positions "
                                           "(sphkit.settle). 0: start from the lattice")

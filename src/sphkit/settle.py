@@ -5,7 +5,8 @@ the first steps release as kinetic energy (an oscillating water drop at 15 per D
 kinetic energy goes from the imposed 1.9e-6 to 4.9e-6 J/m within 0.2 ms; docs/interface.md),
 as large as the motion the case sets up. Settling runs the case's physics without its probes
 for a number of steps with every mobile velocity damped after each step (u *= 1 - damping), so the
-particles move toward their equilibrium and the pressure finds its own field; then the run starts from there: the settled positions and
+particles move toward their equilibrium and the pressure finds its own field (starting at rest: the bodies' velocities are not applied while
+settling); then the run starts from there: the settled positions and
 pressure, the bodies' other values (velocity, temperature, ...) evaluated at the settled
 positions, t = 0. Not for a case whose check is that equilibrium itself (the drop at rest:
 settling would start it at its answer).
@@ -32,6 +33,7 @@ def settled_plan(plan: Plan, steps: int, damping: float) -> Plan:
     sim = Simulation(replace(plan, physics=physics))
     sim.setup()
     n = plan.n_particles
+    sim.particles["u"][sim.particles["mobile"] == 1] = 0.0  # at rest: the bodies' velocities come after
     for k in range(steps):
         if not sim.advance(np.inf):
             raise SettleError(f"time.settle_steps: the state became non-finite at settling step {k + 1}; "
