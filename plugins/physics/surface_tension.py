@@ -242,14 +242,18 @@ def on_interface(a, st_valid):
 
 
 @njit(inline="always")
-def below_threshold_with_gradient(a, dim, st_valid, st_grad):
-    """The band particles that take their curvature from their interface neighbours."""
-    if st_valid[a]:
-        return False
+def _has_gradient(a, dim, st_grad):
+    """Whether the particle has a colour gradient (a neighbour of the other colour)."""
     for d in range(dim):
         if st_grad[a, d] != 0.0:
             return True
     return False
+
+
+@njit(inline="always")
+def below_threshold_with_gradient(a, dim, st_valid, st_grad):
+    """The band particles that take their curvature from their interface neighbours."""
+    return not st_valid[a] and _has_gradient(a, dim, st_grad)
 
 
 @njit(inline="always")
@@ -409,12 +413,7 @@ def _weight(a, dim, m, rho, st_grad):
 @njit(inline="always")
 def not_carrying_with_gradient(a, dim, st_grad, st_kappa):
     """A particle with a colour gradient that does not carry the force (kappa 0: below the threshold)."""
-    if st_kappa[a] != 0.0:
-        return False
-    for d in range(dim):
-        if st_grad[a, d] != 0.0:
-            return True
-    return False
+    return st_kappa[a] == 0.0 and _has_gradient(a, dim, st_grad)
 
 
 @njit(inline="always")
@@ -464,10 +463,7 @@ def carried_share(m, rho, mobile, st_grad, st_kappa) -> float:
     for a in range(n):
         if not mobile[a]:
             continue
-        gg = 0.0
-        for d in range(dim):
-            gg += st_grad[a, d] * st_grad[a, d]
-        w = m[a] / rho[a] * math.sqrt(gg)
+        w = _weight(a, dim, m, rho, st_grad)
         total += w
         if st_kappa[a] != 0.0:
             carried += w

@@ -174,16 +174,16 @@ def moved_layout(case, layout: Layout, x: np.ndarray, pressure: np.ndarray) -> L
     """The layout with its particles at positions x, the bodies' values evaluated there and the
     pressure given (a settled start: sphkit.settle)."""
     params = dict(case.parameters)
-    values: dict[str, list[tuple[int, np.ndarray]]] = {}
     n = x.shape[0]
+    initial: dict[str, np.ndarray] = {}
     for i, b in enumerate(case.bodies):
         idx = np.nonzero(layout.body == i)[0]
         if idx.size == 0:
             continue
         for name, v in body_values(b, x[idx], params, f"bodies.{i}").items():
-            arr = values.setdefault(name, [(0, np.full((n,) + v.shape[1:], np.nan))])[0][1]
-            arr[idx] = v
-    initial = _assemble(values, n)
+            if name not in initial:
+                initial[name] = np.full((n,) + v.shape[1:], np.nan)
+            initial[name][idx] = v
     initial["p"] = np.where(layout.mobile == 1, pressure, initial.get("p", np.full(n, np.nan)))
     return Layout(x, layout.phase, layout.mobile, layout.body, initial)
 
