@@ -330,3 +330,62 @@ def test_zero_net_force_is_refused_in_axisymmetric_runs_at_check(case_raw):
     raw = case_raw("drop_at_rest_axisymmetric.yaml", physics__surface_tension__zero_net_force=True)
     with pytest.raises(Exception, match=r"physics\.surface_tension\.zero_net_force: not written for axisymmetric"):
         case_from(raw)
+
+
+def _jittered_two_phase_box(background_pressure: str):
+    """Water in air on a jittered periodic lattice at a uniform pressure of 1 kPa, at rest, no
+    surface tension, after one evaluation."""
+    from sphkit.simulation import Simulation
+
+    L, dx = 1e-3, 1e-4
+    box = {"lo": [-L, -L], "hi": [L, L]}
+    raw = {"name": "jittered", "dimension": 2, "domain": {**box, "periodic": [True, True]},
+           "resolution": {"dx": dx, "h_over_dx": 1.3, "kernel": "wendland_c2"},
+           "materials": {"pair": "water/air"},
+           "phases": {"liquid": {"mu": 1e-3, "sigma": 0.0, "p_background": 1e3, "sound_speed": 10.0},
+                      "gas": {"p_background": 1e3, "sound_speed": 10.0}},
+           "bodies": [{"shape": "box", **box, "phase": "gas"},
+                      {"shape": "circle", "center": [0.0, 0.0], "radius": 0.5 * L, "phase": "liquid"}],
+           "physics": {"momentum": {"background_pressure": background_pressure}},
+           "time": {"t_end": 1e-6}, "output": {"snapshots": 1, "pictures": 0}}
+    sim = Simulation(case_from(raw))
+    sim.setup()
+    rng = np.random.default_rng(7)
+    sim.particles["x"][:] += rng.uniform(-0.15 * dx, 0.15 * dx, sim.particles["x"].shape)
+    sim.evaluate()
+    return sim
+
+
+def test_background_pressure_on_transport_exerts_no_force_and_shifts_as_it_would_push():
+    """`background_pressure: transport`: a uniform pressure on a disordered arrangement exerts no
+    force (with `momentum` it pushes the particles toward a lattice: |a| median 6e5, largest 3.3e6
+    m/s^2 here, the gas's), and the shift after the step is (dt^2/2) times the acceleration it would have given:
+    the push of the background pressure moved from the momentum to the transport."""
+    pushed = _jittered_two_phase_box("momentum")
+    moved = _jittered_two_phase_box("transport")
+    a_push = pushed.particles.rate("u")
+    assert np.median(np.abs(a_push)) > 1e5                              # the push is there
+    assert np.abs(moved.particles.rate("u")).max() < 1e-9 * np.abs(a_push).max()
+    P = moved.particles
+    x0, rho0 = P["x"].copy(), P["rho"].copy()
+    moved.dt = 1e-7
+    moved.after_step()
+    np.testing.assert_allclose(P["x"] - x0, 0.5 * moved.dt ** 2 * a_push, rtol=1e-9, atol=1e-18)
+    # the density follows the shift as the kernel sum does: d(rho)/rho = V d(sum_b W_ab) at first
+    # order (V = dx^2 within 1e-6 here); a shift without its density change, or of the wrong sign, fails
+    change = (P["rho"] - rho0) / rho0
+    gained = _kernel_sums(moved, P["x"]) - _kernel_sums(moved, x0)
+    assert np.abs(change).max() > 1e-9
+    np.testing.assert_allclose(change, moved.dx ** 2 * gained, rtol=0.02, atol=0.02 * np.abs(change).max())
+
+
+def _kernel_sums(sim, x) -> np.ndarray:
+    """sum_b W_ab of every particle at positions x in the periodic box (brute force)."""
+    from sphkit.kernels import w_and_f
+
+    span = np.asarray(sim.case.domain.hi) - np.asarray(sim.case.domain.lo)
+    d = x[:, None, :] - x[None, :, :]
+    d -= span * np.round(d / span)
+    r = np.linalg.norm(d, axis=2)
+    w = np.vectorize(lambda q: w_and_f(q, sim.kernel, sim.dim, sim.h)[0])(r)
+    return w.sum(axis=1)
