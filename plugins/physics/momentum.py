@@ -46,8 +46,6 @@ FORMS = {"seed": 0, "monaghan": 1, "tic": 2, "hu_adams": 3, "volume_product": 4}
 #: default interface repulsion eps in p_int = eps sigma / R_L (measured choice;
 #: docs/interface.md)
 AUTO_REPULSION = 0.05
-#: largest transport shift per step [dx] (a guard; never reached in docs/interface.md's runs)
-MAX_TRANSPORT_SHIFT = 0.01
 
 
 class MomentumConfig(PluginConfig):
@@ -68,13 +66,6 @@ class MomentumConfig(PluginConfig):
                               "the force conjugate to the continuity equation with its hoop term, "
                               "-sum_b V_b (r_a + r_b) p~ grad W / (rho_a r_a) + p_a / (rho_a r_a) e_r "
                               "(conserves axial momentum; measured in docs/axisymmetric.md, not the default)")
-    background_pressure: Literal["momentum", "transport"] = F(
-        "momentum", description="hu_adams form: where the background pressure p_r acts. momentum: in the pressure "
-                                "force (a constant pressure pushes a disordered arrangement toward a lattice, which "
-                                "stiffens a deforming interface); transport: the force takes p - p_r (exact for a "
-                                "constant pressure) and p_r moves the particles toward a uniform arrangement by the "
-                                "transport-velocity shift dr_a = -(dt^2/2) (p_r/m_a) sum_b (V_a^2 + V_b^2) grad_a W_ab "
-                                "(Adami, Hu & Adams, JCP 241, 2013, without its extra stress term)")
     wall_pressure: Literal["own", "extrapolated"] = F(
         "own", description="hu_adams form next to walls: own, the particle's pressure carried hydrostatically "
                            "to the wall particle; extrapolated, the wall's Adami pressure (mixes the phases at a contact line)")
@@ -159,11 +150,10 @@ def wall_pair_pressure(a, b, rx, ry, rz, dim, rho, p, g, wall_own):
 
 
 @njit(inline="always")
-def interface_pair(a, b, ka, kb, r, rx, ry, rz, dim, h, u, rho, p, mu, c, alpha, eta2, p_int, p_ref):
-    """What the multiphase forms share: the inter-particle pressure p~ (pair_pressure) less
-    the part p_ref that acts on transport only (0 unless `background_pressure: transport`),
+def interface_pair(a, b, ka, kb, r, rx, ry, rz, dim, h, u, rho, p, mu, c, alpha, eta2, p_int):
+    """What the multiphase forms share: the inter-particle pressure p~ (pair_pressure),
     Monaghan's Pi_ab and the harmonic viscosity."""
-    pab = pair_pressure(a, b, ka, kb, rho, p, p_int) - p_ref
+    pab = pair_pressure(a, b, ka, kb, rho, p, p_int)
     udotr = dot_diff(u, a, b, rx, ry, rz, dim)
     pi_ab = artificial_viscosity(udotr, 1.0 / (r * r + eta2), alpha, h, 0.5 * (c[ka] + c[kb]),
                                  0.5 * (rho[a] + rho[b]))
@@ -173,7 +163,7 @@ def interface_pair(a, b, ka, kb, r, rx, ry, rz, dim, h, u, rho, p, mu, c, alpha,
 
 
 @njit(inline="always")
-def hu_adams(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, alpha, eta2, p_int, p_ref):
+def hu_adams(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, alpha, eta2, p_int):
     """No viscous term across an evaporating interface (one side a gas the liquid feeds,
     continuity's `fed`): the normal velocity jumps by the Stefan flow there, and taken as a
     velocity difference it dragged the liquid's surface particles out into the gas (static
@@ -186,7 +176,7 @@ def hu_adams(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, al
     va = m[a] / rho[a]
     vb = m[b] / rho[b]
     vv = va * va + vb * vb
-    pab, pi_ab, eta_ab = interface_pair(a, b, ka, kb, r, rx, ry, rz, dim, h, u, rho, p, mu, c, alpha, eta2, p_int, p_ref)
+    pab, pi_ab, eta_ab = interface_pair(a, b, ka, kb, r, rx, ry, rz, dim, h, u, rho, p, mu, c, alpha, eta2, p_int)
     fp = -(vv / m[a] * pab + m[b] * pi_ab) * f
     visc = vv / m[a] * eta_ab * f
     if fed[ka] != fed[kb]:  # no viscous coupling across an evaporating interface
@@ -195,8 +185,7 @@ def hu_adams(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, al
 
 
 @njit(inline="always")
-def volume_product(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, alpha, eta2, p_int,
-                   p_ref):
+def volume_product(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, alpha, eta2, p_int):
     """Hu & Adams' multiphase form with the product of the volumes, 2 V_a V_b, in place of
     V_a^2 + V_b^2:
 
@@ -212,7 +201,7 @@ def volume_product(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, f
     floor in the planar impact: 2 particles at 2.7 us; p~ does not.)"""
     ka, kb = phase[a], phase[b]
     vb = m[b] / rho[b]
-    pab, pi_ab, eta_ab = interface_pair(a, b, ka, kb, r, rx, ry, rz, dim, h, u, rho, p, mu, c, alpha, eta2, p_int, p_ref)
+    pab, pi_ab, eta_ab = interface_pair(a, b, ka, kb, r, rx, ry, rz, dim, h, u, rho, p, mu, c, alpha, eta2, p_int)
     vv = 2.0 * vb / rho[a]  # 2 V_a V_b / m_a
     fp = -(vv * pab + m[b] * pi_ab) * f
     visc = vv * eta_ab * f
@@ -223,14 +212,14 @@ def volume_product(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, f
 
 @njit(inline="always")
 def product_wall(a, b, r, f, rx, ry, rz, dim, h, u, u_bc, m, rho, p, phase, mu, c, rho0, g,
-                 V_wall, rho_wall, alpha, eta2, wall_own, p_ref):
+                 V_wall, rho_wall, alpha, eta2, wall_own):
     """The wall term of the volume_product form: volume rho_0,a V_w / rho_w,a, viscosity mu_a
     against the mirrored velocity; pressure as in hu_adams_wall."""
     ka = phase[a]
     rho_w = rho_wall[b, ka]
     m_w = rho0[ka] * V_wall[b]
     vb = m_w / rho_w
-    pab = wall_pair_pressure(a, b, rx, ry, rz, dim, rho, p, g, wall_own) - p_ref
+    pab = wall_pair_pressure(a, b, rx, ry, rz, dim, rho, p, g, wall_own)
     udotr = dot_diff(u, a, b, rx, ry, rz, dim)
     pi_ab = artificial_viscosity(udotr, 1.0 / (r * r + eta2), alpha, h, c[ka], 0.5 * (rho[a] + rho_w))
     vv = 2.0 * vb / rho[a]
@@ -240,7 +229,7 @@ def product_wall(a, b, r, f, rx, ry, rz, dim, h, u, u_bc, m, rho, p, phase, mu, 
 
 @njit(inline="always")
 def hu_adams_wall(a, b, r, f, rx, ry, rz, dim, h, u, u_bc, m, rho, p, phase, mu, c, rho0, g,
-                  V_wall, rho_wall, alpha, eta2, wall_own, p_ref):
+                  V_wall, rho_wall, alpha, eta2, wall_own):
     """A wall particle with the fluid's own coefficients: volume rho_0,a V_w / rho_w,a,
     viscosity mu_a against the mirrored velocity; pressure a's own carried to the wall."""
     ka = phase[a]
@@ -249,7 +238,7 @@ def hu_adams_wall(a, b, r, f, rx, ry, rz, dim, h, u, u_bc, m, rho, p, phase, mu,
     va = m[a] / rho[a]
     vb = m_w / rho_w
     vv = va * va + vb * vb
-    pab = wall_pair_pressure(a, b, rx, ry, rz, dim, rho, p, g, wall_own) - p_ref
+    pab = wall_pair_pressure(a, b, rx, ry, rz, dim, rho, p, g, wall_own)
     udotr = dot_diff(u, a, b, rx, ry, rz, dim)
     pi_ab = artificial_viscosity(udotr, 1.0 / (r * r + eta2), alpha, h, c[ka], 0.5 * (rho[a] + rho_w))
     fp = -(vv / m[a] * pab + m_w * pi_ab) * f
@@ -299,73 +288,6 @@ def ring_pressure(a, acc, x, rho, p, rate_u):
     k = 1.0 / (rho[a] * r)
     rate_u[a, 0] -= k * (acc[0] - p[a])
     rate_u[a, 1] -= k * acc[1]
-
-
-@njit(inline="always")
-def _volume_weights(va, vb, f, rx, ry, rz):
-    s = (va * va + vb * vb) * f
-    return s * rx, s * ry, s * rz
-
-
-@njit(inline="always")
-def background_push(a, b, f, rx, ry, rz, m, rho):
-    """One pair's share of sum_b (V_a^2 + V_b^2) grad_a W_ab, over fluid of every phase (the
-    force a unit constant pressure exerts in the hu_adams form, times -1)."""
-    return _volume_weights(m[a] / rho[a], m[b] / rho[b], f, rx, ry, rz)
-
-
-@njit(inline="always")
-def background_push_walls(a, b, f, rx, ry, rz, m, rho, phase, mobile, rho0, V_wall, rho_wall):
-    """As background_push, with a wall particle at the volume it presents to a."""
-    if mobile[b]:
-        return _volume_weights(m[a] / rho[a], m[b] / rho[b], f, rx, ry, rz)
-    ka = phase[a]
-    return _volume_weights(m[a] / rho[a], rho0[ka] * V_wall[b] / rho_wall[b, ka], f, rx, ry, rz)
-
-
-@njit(inline="always")
-def transport_shift(a, acc, dim, m, transport_dr, shift_scale, max_shift):
-    """dr_a = -(dt^2/2) (p_r / m_a) sum_b (V_a^2 + V_b^2) grad_a W_ab (shift_scale = p_r dt^2/2),
-    at most max_shift long."""
-    k = -shift_scale / m[a]
-    s = 0.0
-    for d in range(dim):
-        transport_dr[a, d] = k * acc[d]
-        s += transport_dr[a, d] * transport_dr[a, d]
-    s = np.sqrt(s)
-    if s > max_shift:
-        for d in range(dim):
-            transport_dr[a, d] *= max_shift / s
-
-
-@njit(inline="always")
-def transport_density(a, b, f, rx, ry, rz, dim, m, rho, phase, mobile, rho0, V_wall, rho_wall, transport_dr):
-    """One pair's share of rho_a sum_b V_b (dr_a - dr_b).grad_a W_ab: the density change of the
-    shift, as continuity takes it of a velocity (a wall does not move), so that the density
-    follows the arrangement the shift makes."""
-    if mobile[b]:
-        vb = m[b] / rho[b]
-    else:
-        ka = phase[a]
-        vb = rho0[ka] * V_wall[b] / rho_wall[b, ka]
-    return rho[a] * vb * dot_diff(transport_dr, a, b, rx, ry, rz, dim) * f
-
-
-@njit(inline="always")
-def transport_density_fluid(a, b, f, rx, ry, rz, dim, m, rho, transport_dr):
-    """As transport_density, without walls."""
-    return rho[a] * m[b] / rho[b] * dot_diff(transport_dr, a, b, rx, ry, rz, dim) * f
-
-
-@njit(inline="always")
-def add_density(a, acc, rho):
-    rho[a] += acc[0]
-
-
-@njit(inline="always")
-def apply_transport(a, dim, x, transport_dr):
-    for d in range(dim):
-        x[a, d] += transport_dr[a, d]
 
 
 @njit(inline="always")
@@ -419,21 +341,8 @@ class Momentum(Physics):
         return False, "no fluid in the scene"
 
     def fields(self, scene):
-        fields = [Field("u", components="dim", integrated=True, doc="velocity [m/s]"),
-                  Field("p", doc="pressure [Pa]")]
-        if self.transported(scene):
-            fields.append(Field("transport_dr", components="dim",
-                                doc="shift of the last step by the background pressure [m]"))
-        return fields
-
-    def transported(self, scene) -> bool:
-        """Whether the background pressure acts on transport only (see the config)."""
-        if self.config.background_pressure != "transport":
-            return False
-        if self.resolved_form(scene) != "hu_adams":
-            raise ValueError("physics.momentum.background_pressure: transport needs the hu_adams pressure form "
-                             f"(this scene resolves to {self.resolved_form(scene)}); set it to momentum")
-        return True
+        return [Field("u", components="dim", integrated=True, doc="velocity [m/s]"),
+                Field("p", doc="pressure [Pa]")]
 
     def _nu_max(self, phases) -> float:
         return max((props.get("mu") or 0.0) / props["rho0"] for props in phases.values())
@@ -446,13 +355,6 @@ class Momentum(Physics):
         self.mu = np.nan_to_num(sim.phases["mu"])
         self.nu_max = self._nu_max(sim.scene.phases)
         self.form = FORMS[self.resolved_form(sim.scene)]
-        self.p_transport = 0.0
-        if self.transported(sim.scene):
-            p_r = {float(v) for v in np.asarray(sim.phases["p_r"])}
-            if len(p_r) != 1:
-                raise ValueError("physics.momentum.background_pressure: transport needs one background pressure "
-                                 f"shared by the phases (phases.<name>.p_background give {sorted(p_r)})")
-            self.p_transport = p_r.pop()
         self.p_interface = (self.interface_pressure(sim.scene)[0]
                             if self.form in (FORMS["hu_adams"], FORMS["volume_product"]) else 0.0)
 
@@ -503,8 +405,6 @@ class Momentum(Physics):
         note = f"pressure/viscous form: {form}"
         if form in ("hu_adams", "volume_product") and scene.n_wall:
             note += f"; wall pressure: {self.config.wall_pressure}"
-        if self.transported(scene):
-            note += "; background pressure on transport only (force from p - p_r, transport-velocity shift)"
         if form == "volume_product" and scene.axisymmetric:
             note += f"; axisymmetric pressure force: {self.config.axisymmetric_pressure}"
         notes = [note]
@@ -520,20 +420,10 @@ class Momentum(Physics):
                       "volume_product": (volume_product, product_wall)}.get(form, (single_phase, single_phase_wall))
         common = ("alpha", "eta2", "mu")
         terms = [PairTerm("pressure_viscosity", "fluid-fluid", into=("rate:u",), pair=pair,
-                          args=common + (("p_int", "p_ref") if multiphase else ("form",)))]
+                          args=common + (("p_int",) if multiphase else ("form",)))]
         if scene.n_wall:
             terms.append(PairTerm("wall", "fluid-wall", into=("rate:u",), pair=wall,
-                                  args=common + (("g", "wall_own", "p_ref") if multiphase else ("form",))))
-        if self.transported(scene):
-            walls = scene.n_wall > 0
-            terms += [PairTerm("transport_shift", "fluid-any" if walls else "fluid-fluid", hook="after_step",
-                               pair=background_push_walls if walls else background_push, sums=3,
-                               finish=transport_shift, writes=("transport_dr",), args=("shift_scale", "max_shift")),
-                      PairTerm("transport_density", "fluid-any" if walls else "fluid-fluid", hook="after_step",
-                               pair=transport_density if walls else transport_density_fluid, sums=1,
-                               finish=add_density, writes=("rho",)),
-                      PairTerm("transport_apply", "fluid", hook="after_step", finish=apply_transport,
-                               writes=("x",))]
+                                  args=common + (("g", "wall_own") if multiphase else ("form",))))
         terms.append(PairTerm("gravity", "fluid", finish=gravity, writes=("rate:u",), args=("g",)))
         if scene.axisymmetric and form == "volume_product" and self.config.axisymmetric_pressure == "ring":
             terms.append(PairTerm("ring_pressure", "fluid-fluid", pair=ring_pressure_pair, sums=2,
@@ -549,8 +439,7 @@ class Momentum(Physics):
     def pair_args(self, sim):
         return {"alpha": self.config.alpha, "eta2": self.config.eta * sim.h ** 2, "form": self.form,
                 "mu": self.mu,
-                "p_int": self.p_interface, "g": sim.gravity, "p_ref": self.p_transport,
-                "shift_scale": 0.5 * self.p_transport * sim.dt ** 2, "max_shift": MAX_TRANSPORT_SHIFT * sim.dx,
+                "p_int": self.p_interface, "g": sim.gravity,
                 "wall_own": self.config.wall_pressure == "own"}
 
     def dt_limit(self, sim):
