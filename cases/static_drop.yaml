@@ -9,8 +9,10 @@
 # and the Stefan flow u = D C r/|r|^2. No surface tension (a drop at rest keeps its shape; the
 # law has none). Splitting and merging keep particle masses in bounds (on by default here).
 # 6 particles per r_0 (1296 particles, ~5 min on 2 cores); --set resolution.nx=48 for 8.
-# Status (docs/evaporation_static_drop.md): within 3 % of the law to 3.7 ms, then liquid
-# particles leave the drop and it evaporates too fast (r2_error 0.51 at 6 per r_0).
+# Status (docs/evaporation_static_drop.md, section 4): within 3 % of the law to 9.3 ms (6 per r_0)
+# and 11.5 ms (8 per r_0), largest error 4.1 / 3.9 % before (r_s/r_0)^2 = 0.5; the drop drifts
+# off-centre late in the run (nothing holds it: no surface tension, no viscous coupling across
+# the evaporating interface).
 # Other backends: --set materials.backend=coolprop (or cantera) --set parameters.Ys=0.8946
 name: static_drop
 description: n-heptane drop evaporating in nitrogen (2D, isothermal 360 K) against the quasi-steady law

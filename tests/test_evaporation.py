@@ -168,3 +168,49 @@ def test_evaporating_drop_in_hot_gas_runs(tmp_path):
     liquid = (P["phase"] == 0) & (P["mobile"] == 1)
     assert 299.0 < P["T"][liquid].min() and P["T"][liquid].max() < 600.0
     assert m["mass_conservation"]["error"] < 1e-13 and m["evaporated_fraction"]["value"] > 0
+
+
+@pytest.mark.parametrize("loss", ["volume", "density"])
+def test_evaporating_liquid_loses_volume_or_density_as_configured(loss):
+    """`phase_change.liquid_loss`: a liquid particle that loses mass keeps its density (volume)
+    or its volume m/rho (density: drho/dt = rho (dm/dt)/m, the gas's own rule mirrored). At rest
+    and uniform only the transfer moves rho, so the two rates tell the choice apart."""
+    raw = evaporating_pair_1d(360.0, latent=False)
+    raw["physics"]["phase_change"]["liquid_loss"] = loss
+    sim = Simulation(case_from(raw))
+    sim.setup()
+    sim.evaluate()
+    P = sim.particles
+    liquid = (P["phase"] == sim.phases.names.index("liquid")) & (P["mobile"] == 1)
+    losing = liquid & (P.rate("m") < 0)
+    assert losing.sum() >= 2                                        # the interface particles
+    rel_m = P.rate("m")[losing] / P["m"][losing]
+    rel_rho = P.rate("rho")[losing] / P["rho"][losing]
+    if loss == "volume":
+        assert np.abs(rel_rho).max() < 1e-12 * np.abs(rel_m).max()
+    else:
+        np.testing.assert_allclose(rel_rho, rel_m, rtol=1e-12)
+
+
+def test_vapour_arrives_with_the_liquid_velocity_and_conserves_momentum():
+    """`phase_change.vapour_momentum`: the gas a liquid feeds takes the vapour at the liquid's
+    velocity, so the transfer moves momentum with the mass: sum_a (dm_a/dt u_a + m_a du_a/dt) over
+    the transfer's own terms is zero to round-off. Without it the gas keeps its velocity as it
+    gains mass, and the sum is the momentum of the new vapour at the gas's speed (the check fails)."""
+    def evaluated(on: bool):
+        raw = evaporating_pair_1d(360.0, latent=False)
+        raw["bodies"][3]["velocity"] = [0.2]          # the gas moves, the liquid is at rest
+        raw["physics"]["phase_change"]["vapour_momentum"] = on
+        sim = Simulation(case_from(raw))
+        sim.setup()
+        sim.evaluate()
+        return sim
+
+    on, off = evaluated(True), evaluated(False)
+    P = on.particles
+    fluid = P["mobile"] == 1
+    du = (P.rate("u") - off.particles.rate("u"))[fluid, 0]       # the term's share of du/dt
+    dm, u, m = P.rate("m")[fluid], P["u"][fluid, 0], P["m"][fluid]
+    created = np.sum(dm * u)                                       # without the term
+    assert abs(created) > 1e-3 * np.sum(np.abs(dm)) * 0.2          # the gas's speed times what it gains
+    assert abs(created + np.sum(m * du)) < 1e-12 * abs(created)

@@ -9,9 +9,14 @@ Liquid particles carry the saturated vapour mass fraction Y_l = Y_s(T_l) from th
 saturation table (any material backend, or the seed's Clausius-Clapeyron law), looked up in the
 generated loop; the species plugin then diffuses vapour from them into the gas (a Dirichlet
 value at the interface). The pair value is computed once per (gas, liquid) pair with the same
-operands whichever particle gathers it, so liquid + gas mass is conserved to round-off; a gas
-particle gains density (mass into a fixed volume: the Stefan flow starts from its pressure), a
-liquid particle keeps its density and shrinks (its surface recedes). The vapour needs no extra
+operands whichever particle gathers it, so liquid + gas mass is conserved to round-off. A gas
+particle gains density (mass into a fixed volume: the Stefan flow starts from its pressure),
+and a liquid particle loses density the same way (`liquid_loss: density`): it keeps its volume,
+its pressure falls and its neighbours close in, so the arrangement recedes with the mass. The
+seed's form, the liquid keeping its density and shrinking in place (`volume`), lets the liquid's
+volumes fall behind its arrangement and the shrunken surface particles be pushed out: the static
+drop (6 per r_0) left its law by 3 % at 3.6 ms with liquid m/m_r down to 0.035, against 9.3 ms
+and m/m_r >= 0.40 with `density` (docs/evaporation_static_drop.md, section 4). The vapour needs no extra
 term: dY_g/dt = (diffusive flux)/m_g is exactly what vapour arriving at rate dm_g/dt with
 (1 - Y_g) of it new mass does to Y_g.
 
@@ -33,6 +38,7 @@ from typing import Literal
 from pydantic import Field as F
 
 from sphkit.api import Field, PairTerm, PhaseProperty, Physics, PluginConfig, hookimpl
+from sphkit.operators import component
 from sphkit.materials import (P_ATM, SaturationTable, clausius_clapeyron, interpolate, saturation_grid,
                               table_from, vapour_mass_fraction)
 
@@ -59,6 +65,14 @@ class PhaseChangeConfig(PluginConfig):
     mass_cfl: float = F(0.1, gt=0.0, le=0.5, description="largest fraction of its mass a particle "
                                                          "may lose in one step")
     eta: float = F(0.01, gt=0.0, le=0.1, description="regulariser eta / h^2")
+    vapour_momentum: bool = F(
+        False, description="the vapour a gas particle gains arrives with the liquid's velocity: du_g/dt = "
+                           "sum_l (dm_gl/dt) (u_l - u_g) / m_g, so the transfer conserves momentum (without it a gas "
+                           "particle keeps its velocity as it gains mass, and the momentum dm u_g comes from nowhere)")
+    liquid_loss: Literal["volume", "density"] = F(
+        "density", description="what an evaporating liquid particle loses with its mass: volume (it keeps its "
+                              "density and shrinks), or density (drho_l/dt = rho_l (dm_l/dt) / m_l, the mirror of "
+                              "the gas's term: it keeps its volume, its pressure falls and its neighbours close in)")
 
 
 def evaporation_roles(scene) -> tuple[str | None, list[str], str]:
@@ -117,19 +131,20 @@ def transfer_rate(g, l, r, f, m, rho, Y, D, y_cap, eta2):
 
 
 @njit(inline="always")
-def vaporization(a, b, r, f, m, rho, phase, Y, role, D_v, y_cap, eta2):
+def vaporization(a, b, r, f, m, rho, phase, Y, role, D_v, y_cap, eta2, liquid_density):
     ra, rb = role[phase[a]], role[phase[b]]
     if ra == 2 and rb == 1:
         dm = transfer_rate(a, b, r, f, m, rho, Y, D_v[phase[a]], y_cap, eta2)
         return dm, rho[a] * dm / m[a]
     if ra == 1 and rb == 2:
-        return -transfer_rate(b, a, r, f, m, rho, Y, D_v[phase[b]], y_cap, eta2), 0.0
+        dm = -transfer_rate(b, a, r, f, m, rho, Y, D_v[phase[b]], y_cap, eta2)
+        return dm, rho[a] * dm / m[a] if liquid_density else 0.0
     return 0.0, 0.0
 
 
 @njit(inline="always")
 def vaporization_latent(a, b, r, f, m, rho, phase, Y, T, cp, role, D_v, y_cap, eta2,
-                        T0, inv_dT, p_sat, h_vap):
+                        T0, inv_dT, p_sat, h_vap, liquid_density):
     ra, rb = role[phase[a]], role[phase[b]]
     if ra == 2 and rb == 1:
         dm = transfer_rate(a, b, r, f, m, rho, Y, D_v[phase[a]], y_cap, eta2)
@@ -137,8 +152,27 @@ def vaporization_latent(a, b, r, f, m, rho, phase, Y, T, cp, role, D_v, y_cap, e
     if ra == 1 and rb == 2:
         dm = -transfer_rate(b, a, r, f, m, rho, Y, D_v[phase[b]], y_cap, eta2)
         _, hv = interpolate(T0, inv_dT, p_sat, h_vap, T[a])
-        return dm, 0.0, hv * dm / (m[a] * cp[phase[a]])
+        return dm, rho[a] * dm / m[a] if liquid_density else 0.0, hv * dm / (m[a] * cp[phase[a]])
     return 0.0, 0.0, 0.0
+
+
+@njit(inline="always")
+def vapour_momentum(a, b, r, f, dim, m, rho, u, phase, Y, role, D_v, y_cap, eta2):
+    """A gas particle's share of sum_l (dm_gl/dt) (u_l - u_g) / m_g: the vapour it gains from
+    liquid particle b arrives at b's velocity (m_g u_g + m_l u_l is then unchanged by the pair)."""
+    if role[phase[a]] == 2 and role[phase[b]] == 1:
+        k = transfer_rate(a, b, r, f, m, rho, Y, D_v[phase[a]], y_cap, eta2) / m[a]
+        return (k * (u[b, 0] - u[a, 0]), k * (component(u, b, 1, dim) - component(u, a, 1, dim)),
+                k * (component(u, b, 2, dim) - component(u, a, 2, dim)))
+    return 0.0, 0.0, 0.0
+
+
+@njit(inline="always")
+def vapour_momentum_ring(a, b, r, f, dim, m, rho, u, x, phase, Y, role, D_v, y_cap, eta2):
+    """vapour_momentum of ring particles (the planar rate per planar mass times r_mean / r_a)."""
+    ux, uy, uz = vapour_momentum(a, b, r, f, dim, m, rho, u, phase, Y, role, D_v, y_cap, eta2)
+    share = ring_share(a, b, x)[1]
+    return ux * share, uy * share, uz * share
 
 
 @njit(inline="always")
@@ -150,17 +184,17 @@ def ring_share(a, b, x):
 
 
 @njit(inline="always")
-def vaporization_ring(a, b, r, f, m, rho, phase, Y, x, role, D_v, y_cap, eta2):
-    dm, drho = vaporization(a, b, r, f, m, rho, phase, Y, role, D_v, y_cap, eta2)
+def vaporization_ring(a, b, r, f, m, rho, phase, Y, x, role, D_v, y_cap, eta2, liquid_density):
+    dm, drho = vaporization(a, b, r, f, m, rho, phase, Y, role, D_v, y_cap, eta2, liquid_density)
     circumference, share = ring_share(a, b, x)
     return dm * circumference, drho * share
 
 
 @njit(inline="always")
 def vaporization_latent_ring(a, b, r, f, m, rho, phase, Y, T, x, cp, role, D_v, y_cap, eta2,
-                             T0, inv_dT, p_sat, h_vap):
+                             T0, inv_dT, p_sat, h_vap, liquid_density):
     dm, drho, dT = vaporization_latent(a, b, r, f, m, rho, phase, Y, T, cp, role, D_v, y_cap, eta2,
-                                       T0, inv_dT, p_sat, h_vap)
+                                       T0, inv_dT, p_sat, h_vap, liquid_density)
     circumference, share = ring_share(a, b, x)
     return dm * circumference, drho * share, dT * share
 
@@ -271,17 +305,22 @@ class PhaseChange(Physics):
             transfer = PairTerm("vaporization", "other-phase",
                                 pair=vaporization_latent_ring if ring else vaporization_latent,
                                 into=("rate:m", "rate:rho", "rate:T"),
-                                args=("role", "D_v", "y_cap", "eta2", "T0", "inv_dT", "p_sat", "h_vap"))
+                                args=("role", "D_v", "y_cap", "eta2", "T0", "inv_dT", "p_sat", "h_vap",
+                                      "liquid_density"))
         else:
             transfer = PairTerm("vaporization", "other-phase", pair=vaporization_ring if ring else vaporization,
-                                into=("rate:m", "rate:rho"), args=("role", "D_v", "y_cap", "eta2"))
-        return [set_ys, set_y, transfer]
+                                into=("rate:m", "rate:rho"), args=("role", "D_v", "y_cap", "eta2", "liquid_density"))
+        terms = [set_ys, set_y, transfer]
+        if self.config.vapour_momentum:
+            terms.append(PairTerm("vapour_momentum", "other-phase", pair=vapour_momentum_ring if ring else vapour_momentum,
+                                  into=("rate:u",), args=("role", "D_v", "y_cap", "eta2")))
+        return terms
 
     def pair_args(self, sim):
         t = self.table
         return {"role": self.role, "T0": t.T0, "inv_dT": t.inv_dT, "p_sat": t.p_sat, "h_vap": t.h_v,
                 "p_amb": self.p_amb, "M_v": self.M_v, "M_g": self.M_g, "D_v": self.D_v,
-                "y_cap": self.config.y_cap, "mirrored": self.config.interface_value == "mirrored", "eta2": self.config.eta * sim.h ** 2, "cp": self.cp}
+                "y_cap": self.config.y_cap, "liquid_density": self.config.liquid_loss == "density", "mirrored": self.config.interface_value == "mirrored", "eta2": self.config.eta * sim.h ** 2, "cp": self.cp}
 
     def rates(self, sim):
         P = sim.particles
