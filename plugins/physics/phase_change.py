@@ -312,7 +312,8 @@ class PhaseChange(Physics):
                                 into=("rate:m", "rate:rho"), args=("role", "D_v", "y_cap", "eta2", "liquid_density"))
         terms = [set_ys, set_y, transfer]
         if self.config.vapour_momentum:
-            terms.append(PairTerm("vapour_momentum", "other-phase", pair=vapour_momentum_ring if ring else vapour_momentum,
+            terms.append(PairTerm("vapour_momentum", "other-phase",
+                                  pair=vapour_momentum_ring if ring else vapour_momentum,
                                   into=("rate:u",), args=("role", "D_v", "y_cap", "eta2")))
         return terms
 
@@ -320,7 +321,8 @@ class PhaseChange(Physics):
         t = self.table
         return {"role": self.role, "T0": t.T0, "inv_dT": t.inv_dT, "p_sat": t.p_sat, "h_vap": t.h_v,
                 "p_amb": self.p_amb, "M_v": self.M_v, "M_g": self.M_g, "D_v": self.D_v,
-                "y_cap": self.config.y_cap, "liquid_density": self.config.liquid_loss == "density", "mirrored": self.config.interface_value == "mirrored", "eta2": self.config.eta * sim.h ** 2, "cp": self.cp}
+                "y_cap": self.config.y_cap, "liquid_density": self.config.liquid_loss == "density",
+                "mirrored": self.config.interface_value == "mirrored", "eta2": self.config.eta * sim.h ** 2, "cp": self.cp}
 
     def rates(self, sim):
         P = sim.particles
