@@ -192,6 +192,7 @@ def test_evaporating_liquid_loses_volume_or_density_as_configured(loss):
         np.testing.assert_allclose(rel_rho, rel_m, rtol=1e-12)
 
 
+@pytest.mark.slow  # the opt-in term compiles its own loops (about 40 s): kept out of the five-minute suite
 def test_vapour_arrives_with_the_liquid_velocity_and_conserves_momentum():
     """`phase_change.vapour_momentum`: the gas a liquid feeds takes the vapour at the liquid's
     velocity, so the transfer moves momentum with the mass: sum_a (dm_a/dt u_a + m_a du_a/dt) over
