@@ -131,40 +131,46 @@ def transfer_rate(g, l, r, f, m, rho, Y, D, y_cap, eta2):
 
 
 @njit(inline="always")
-def vaporization(a, b, r, f, m, rho, phase, Y, role, D_v, y_cap, eta2, liquid_density):
+def signed_transfer(a, b, r, f, m, rho, phase, Y, role, D_v, y_cap, eta2):
+    """(dm_a/dt of the pair, whether a is the liquid): the seed's pair value, gained by the gas
+    particle and lost by the liquid one; 0 unless a and b are a gas and its evaporating liquid."""
     ra, rb = role[phase[a]], role[phase[b]]
     if ra == 2 and rb == 1:
-        dm = transfer_rate(a, b, r, f, m, rho, Y, D_v[phase[a]], y_cap, eta2)
-        return dm, rho[a] * dm / m[a]
+        return transfer_rate(a, b, r, f, m, rho, Y, D_v[phase[a]], y_cap, eta2), False
     if ra == 1 and rb == 2:
-        dm = -transfer_rate(b, a, r, f, m, rho, Y, D_v[phase[b]], y_cap, eta2)
-        return dm, rho[a] * dm / m[a] if liquid_density else 0.0
-    return 0.0, 0.0
+        return -transfer_rate(b, a, r, f, m, rho, Y, D_v[phase[b]], y_cap, eta2), True
+    return 0.0, False
+
+
+@njit(inline="always")
+def vaporization(a, b, r, f, m, rho, phase, Y, role, D_v, y_cap, eta2, liquid_density):
+    """(dm/dt, drho/dt): the gas gains density with its mass, the liquid loses it only with
+    liquid_density (else it keeps its density and shrinks)."""
+    dm, liquid = signed_transfer(a, b, r, f, m, rho, phase, Y, role, D_v, y_cap, eta2)
+    return dm, rho[a] * dm / m[a] if liquid_density or not liquid else 0.0
 
 
 @njit(inline="always")
 def vaporization_latent(a, b, r, f, m, rho, phase, Y, T, cp, role, D_v, y_cap, eta2,
                         T0, inv_dT, p_sat, h_vap, liquid_density):
-    ra, rb = role[phase[a]], role[phase[b]]
-    if ra == 2 and rb == 1:
-        dm = transfer_rate(a, b, r, f, m, rho, Y, D_v[phase[a]], y_cap, eta2)
-        return dm, rho[a] * dm / m[a], 0.0
-    if ra == 1 and rb == 2:
-        dm = -transfer_rate(b, a, r, f, m, rho, Y, D_v[phase[b]], y_cap, eta2)
+    """As vaporization, and the liquid's latent-heat sink h_v(T) (dm/dt) / (m C_p)."""
+    dm, drho = vaporization(a, b, r, f, m, rho, phase, Y, role, D_v, y_cap, eta2, liquid_density)
+    if role[phase[a]] == 1 and dm != 0.0:
         _, hv = interpolate(T0, inv_dT, p_sat, h_vap, T[a])
-        return dm, rho[a] * dm / m[a] if liquid_density else 0.0, hv * dm / (m[a] * cp[phase[a]])
-    return 0.0, 0.0, 0.0
+        return dm, drho, hv * dm / (m[a] * cp[phase[a]])
+    return dm, drho, 0.0
 
 
 @njit(inline="always")
 def vapour_momentum(a, b, r, f, dim, m, rho, u, phase, Y, role, D_v, y_cap, eta2):
     """A gas particle's share of sum_l (dm_gl/dt) (u_l - u_g) / m_g: the vapour it gains from
     liquid particle b arrives at b's velocity (m_g u_g + m_l u_l is then unchanged by the pair)."""
-    if role[phase[a]] == 2 and role[phase[b]] == 1:
-        k = transfer_rate(a, b, r, f, m, rho, Y, D_v[phase[a]], y_cap, eta2) / m[a]
-        return (k * (u[b, 0] - u[a, 0]), k * (component(u, b, 1, dim) - component(u, a, 1, dim)),
-                k * (component(u, b, 2, dim) - component(u, a, 2, dim)))
-    return 0.0, 0.0, 0.0
+    dm, liquid = signed_transfer(a, b, r, f, m, rho, phase, Y, role, D_v, y_cap, eta2)
+    if liquid or dm == 0.0:
+        return 0.0, 0.0, 0.0
+    k = dm / m[a]
+    return (k * (u[b, 0] - u[a, 0]), k * (component(u, b, 1, dim) - component(u, a, 1, dim)),
+            k * (component(u, b, 2, dim) - component(u, a, 2, dim)))
 
 
 @njit(inline="always")
