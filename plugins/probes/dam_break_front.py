@@ -1,16 +1,20 @@
 """Dam-break surge front against Koshizuka & Oka (1996).
 
-The front Z is the largest distance of a fluid particle from the left wall plus dx/2 (the
-particle's own extent), recorded every step as Z/a against T = t sqrt(2 g / a); the error at
-each measured point with T <= T_max is |Z_sim - Z_exp| / Z_exp.
+The front Z is the largest distance from the left wall of the column's *main piece* (the
+heaviest connected piece of its fluid, pairs closer than `link` dx: liquid_clusters) plus dx/2
+(the particle's own extent), recorded every `every` steps as Z/a against T = t sqrt(2 g / a);
+the error at each measured point with T <= T_max is |Z_sim - Z_exp| / Z_exp. A droplet or a
+single particle thrown ahead of the surge does not move the front; the front of all the fluid
+is kept as a second series (`Z_any_over_a`) to show how far the spray runs ahead.
 """
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 from pydantic import Field as F
 
 from sphkit.api import Physics, PluginConfig, hookimpl
+
+from .liquid_clusters import pieces
 
 #: Koshizuka & Oka (1996) as collected in PHYSICS.md section 7: (T, Z/a).
 KOSHIZUKA_OKA = np.array([
@@ -24,16 +28,20 @@ class DamBreakConfig(PluginConfig):
     t_max: float = F(3.0, gt=0.0, description="compare up to this T = t sqrt(2g/a)")
     tolerance: float = F(0.10, gt=0.0, description="goal for the mean relative error")
     phase: str | None = F(None, description="the column's phase (needed with air in the tank); none: all fluid")
+    every: int = F(5, ge=1, description="sample every this many steps")
+    link: float = F(1.5, gt=0.0, le=2.0, description="particles closer than this many dx belong to the "
+                                                     "same piece")
 
 
-@njit(cache=True)
-def front(x, mobile, phase, k):
-    """Largest x of the fluid of phase k (k < 0: any fluid)."""
-    z = -1e300
-    for i in range(x.shape[0]):
-        if mobile[i] and (k < 0 or phase[i] == k) and x[i, 0] > z:
-            z = x[i, 0]
-    return z
+def column_fluid(mobile: np.ndarray, phase: np.ndarray, k: int) -> np.ndarray:
+    """The column's fluid: mobile particles of phase k (k < 0: any fluid)."""
+    return (mobile == 1) & ((phase == k) if k >= 0 else True)
+
+
+def main_piece_front(x: np.ndarray, sel: np.ndarray, m: np.ndarray, offsets, idx, r, link: float) -> float:
+    """Largest x of the heaviest connected piece of the selected particles."""
+    body = pieces(offsets, idx, r, sel, m, link).main()
+    return float(x[body, 0].max()) if body.size else float("nan")
 
 
 class DamBreakFront(Physics):
@@ -48,20 +56,28 @@ class DamBreakFront(Physics):
     def setup(self, sim):
         self.g = float(np.linalg.norm(sim.gravity))
         self.k = self.phase_index(sim, self.config.phase) if self.config.phase else -1
-        self.samples: list[tuple[float, float]] = []
+        self.samples: list[tuple[float, float, float]] = []
+        self.calls = 0
         self._record(sim)
 
     def _record(self, sim):
-        a = self.config.column_width
-        P = sim.particles
-        z = front(P["x"], P["mobile"], P["phase"], self.k) + 0.5 * sim.dx
-        self.samples.append((sim.t * np.sqrt(2 * self.g / a), (z - self.config.left_wall) / a))
+        c = self.config
+        P, nb = sim.particles, sim.nbrs
+        sel = column_fluid(P["mobile"], P["phase"], self.k)
+        z = main_piece_front(P["x"], sel, P["m"], nb.offsets, nb.idx, nb.r, c.link * sim.dx)
+        z_any = float(P["x"][sel, 0].max())
+        scale = 1.0 / c.column_width
+        self.samples.append((sim.t * np.sqrt(2 * self.g / c.column_width),
+                             (z + 0.5 * sim.dx - c.left_wall) * scale, (z_any + 0.5 * sim.dx - c.left_wall) * scale))
 
     def after_step(self, sim):
-        self._record(sim)
+        self.calls += 1
+        if self.calls % self.config.every == 0:
+            self._record(sim)
 
     def diagnostics(self, sim):
-        T, Z = np.array(self.samples).T
+        self._record(sim)
+        T, Z, _ = np.array(self.samples).T
         ref = KOSHIZUKA_OKA[(KOSHIZUKA_OKA[:, 0] > 0) & (KOSHIZUKA_OKA[:, 0] <= min(self.config.t_max, T[-1]))]
         if ref.size == 0:
             return {}
@@ -76,8 +92,8 @@ class DamBreakFront(Physics):
         }
 
     def series(self):
-        T, Z = np.array(self.samples).T
-        return {"T": T, "Z_over_a": Z, "reference_T": KOSHIZUKA_OKA[:, 0],
+        T, Z, Z_any = np.array(self.samples).T
+        return {"T": T, "Z_over_a": Z, "Z_any_over_a": Z_any, "reference_T": KOSHIZUKA_OKA[:, 0],
                 "reference_Z_over_a": KOSHIZUKA_OKA[:, 1]}
 
 
