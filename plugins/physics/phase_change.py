@@ -18,7 +18,10 @@ volumes fall behind its arrangement and the shrunken surface particles be pushed
 drop (6 per r_0) left its law by 3 % at 3.6 ms with liquid m/m_r down to 0.035, against 9.3 ms
 and m/m_r >= 0.40 with `density` (docs/evaporation_static_drop.md, section 4). The vapour needs no extra
 term: dY_g/dt = (diffusive flux)/m_g is exactly what vapour arriving at rate dm_g/dt with
-(1 - Y_g) of it new mass does to Y_g.
+(1 - Y_g) of it new mass does to Y_g. The vapour arrives at the liquid's velocity
+(`vapour_momentum`): du_g/dt += sum_l (dm_gl/dt)(u_l - u_g)/m_g, the transfer's momentum
+balance, which gives the vapour's recoil on the liquid (without it an off-centre static drop
+is pulled toward its nearer far field: docs/evaporation_static_drop.md, section 5).
 
 dt limit: no particle may lose more than `mass_cfl` of its mass in a step (so no mass goes
 negative, whatever the physical time step).
@@ -66,9 +69,11 @@ class PhaseChangeConfig(PluginConfig):
                                                          "may lose in one step")
     eta: float = F(0.01, gt=0.0, le=0.1, description="regulariser eta / h^2")
     vapour_momentum: bool = F(
-        False, description="the vapour a gas particle gains arrives with the liquid's velocity: du_g/dt = "
-                           "sum_l (dm_gl/dt) (u_l - u_g) / m_g, so the transfer conserves momentum (without it a gas "
-                           "particle keeps its velocity as it gains mass, and the momentum dm u_g comes from nowhere)")
+        True, description="the vapour a gas particle gains arrives with the liquid's velocity: du_g/dt = "
+                          "sum_l (dm_gl/dt) (u_l - u_g) / m_g, so the transfer conserves momentum and the vapour "
+                          "recoils on the liquid (false: a gas particle keeps its velocity as it gains mass, the "
+                          "momentum dm u_g comes from nowhere, and an off-centre static drop is pushed toward "
+                          "its nearer far field)")
     liquid_loss: Literal["volume", "density"] = F(
         "density", description="what an evaporating liquid particle loses with its mass: volume (it keeps its "
                               "density and shrinks), or density (drho_l/dt = rho_l (dm_l/dt) / m_l, the mirror of "
