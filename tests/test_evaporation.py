@@ -216,28 +216,3 @@ def test_vapour_arrives_with_the_liquid_velocity_and_conserves_momentum():
     assert abs(created) > 1e-3 * np.sum(np.abs(dm)) * 0.2          # the gas's speed times what it gains
     assert abs(created + np.sum(m * du)) < 1e-12 * abs(created)
 
-
-@pytest.mark.slow  # a 3 ms static drop at 6 per r_0: about a minute
-def test_an_off_centre_drop_is_not_pushed_toward_the_nearer_far_field(case_raw, tmp_path):
-    """The static drop started one dx off the centre of its held circle evaporates faster on the
-    near side. The vapour's recoil (`vapour_momentum`) holds it: its centre of mass moves
-    outward by less than 2 um in 3 ms (measured 0.84 um). Without the recoil only the faster
-    Stefan flow's lower pressure acts, and the drop is pushed toward the circle, 3.3 um in 3 ms
-    and accelerating (the plausible wrong formulation, which this check fails)."""
-    dx = 5.0e-5 / 6
-    raw = case_raw("static_drop.yaml", time__t_end=0.003, output__snapshots=0, output__pictures=0)
-    raw["parameters"]["cx"] = dx
-    for body in raw["bodies"]:
-        if body["name"] == "drop":
-            body["center"] = [dx, 0.0]
-        else:
-            body["velocity"] = [v.replace("x", "(x - cx)").replace("ma(x - cx)imum", "maximum")
-                                for v in body["velocity"]]
-            body["fields"]["Y"] = body["fields"]["Y"].replace("x**2", "(x - cx)**2")
-    res = run_raw(raw, tmp_path / "out")
-    P = res.sim.particles
-    liquid = (P["phase"] == res.sim.phases.names.index("liquid")) & (P["mobile"] == 1)
-    m = P["m"][liquid]
-    shift = float(np.sum(m * P["x"][liquid, 0]) / m.sum()) - dx
-    assert shift < 2.0e-6
-

@@ -20,8 +20,8 @@ and m/m_r >= 0.40 with `density` (docs/evaporation_static_drop.md, section 4). T
 term: dY_g/dt = (diffusive flux)/m_g is exactly what vapour arriving at rate dm_g/dt with
 (1 - Y_g) of it new mass does to Y_g. The vapour arrives at the liquid's velocity
 (`vapour_momentum`): du_g/dt += sum_l (dm_gl/dt)(u_l - u_g)/m_g, the transfer's momentum
-balance, which gives the vapour's recoil on the liquid (without it an off-centre static drop
-is pulled toward its nearer far field: docs/evaporation_static_drop.md, section 5).
+balance, which gives the vapour's recoil on the liquid (without it the static drop drifts
+off-centre twice as far or more: docs/evaporation_static_drop.md, section 5).
 
 dt limit: no particle may lose more than `mass_cfl` of its mass in a step (so no mass goes
 negative, whatever the physical time step).
@@ -72,8 +72,8 @@ class PhaseChangeConfig(PluginConfig):
         True, description="the vapour a gas particle gains arrives with the liquid's velocity: du_g/dt = "
                           "sum_l (dm_gl/dt) (u_l - u_g) / m_g, so the transfer conserves momentum and the vapour "
                           "recoils on the liquid (false: a gas particle keeps its velocity as it gains mass, the "
-                          "momentum dm u_g comes from nowhere, and an off-centre static drop is pushed toward "
-                          "its nearer far field)")
+                          "momentum dm u_g comes from nowhere, and the static drop drifts off-centre twice as "
+                          "far or more)")
     liquid_loss: Literal["volume", "density"] = F(
         "density", description="what an evaporating liquid particle loses with its mass: volume (it keeps its "
                               "density and shrinks), or density (drho_l/dt = rho_l (dm_l/dt) / m_l, the mirror of "
