@@ -9,10 +9,11 @@
 # and the Stefan flow u = D C r/|r|^2. No surface tension (a drop at rest keeps its shape; the
 # law has none). Splitting and merging keep particle masses in bounds (on by default here).
 # 6 particles per r_0 (1296 particles, ~5 min on 2 cores); --set resolution.nx=48 for 8.
-# Status (docs/evaporation_static_drop.md, section 4): within 3 % of the law to 9.3 ms (6 per r_0)
-# and 11.5 ms (8 per r_0), largest error 4.1 / 3.9 % before (r_s/r_0)^2 = 0.5; the drop drifts
-# off-centre late in the run (nothing holds it: no surface tension, no viscous coupling across
-# the evaporating interface).
+# Status (docs/evaporation_static_drop.md, sections 4-5; the vapour's recoil on, the default):
+# within 3 % of the law to 10.5 / 12.2 / 17.5 ms at 6 / 8 / 10 per r_0 (nx 36 / 48 / 60),
+# largest error 6.2 / 5.0 / 2.6 % before (r_s/r_0)^2 = 0.5, falling with resolution to 12 ms;
+# a gap of about 1.3 dx opens between the evaporating liquid and its gas (the bias), and the
+# drop still drifts off-centre late in the run (32-81 um by 17.5 ms).
 # Other backends: --set materials.backend=coolprop (or cantera) --set parameters.Ys=0.8946
 name: static_drop
 description: n-heptane drop evaporating in nitrogen (2D, isothermal 360 K) against the quasi-steady law
