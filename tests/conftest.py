@@ -4,8 +4,10 @@ from __future__ import annotations
 import copy
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
+from scipy.spatial import cKDTree
 
 from sphkit.case import load_raw, validate_case
 from sphkit.plan import make_plan
@@ -72,3 +74,18 @@ def periodic_box(n: int = 10) -> dict:
         "time": {"t_end": 0.05},
         "output": {"snapshots": 1, "pictures": 0},
     }
+
+
+def pair_list(x: np.ndarray, radius: float):
+    """CSR pair list (offsets, idx, r) of every pair closer than radius, both directions."""
+    tree = cKDTree(x)
+    rows: list[list[int]] = [[] for _ in range(len(x))]
+    for a, b in tree.query_pairs(radius):
+        rows[a].append(b)
+        rows[b].append(a)
+    offsets = np.zeros(len(x) + 1, np.int64)
+    offsets[1:] = np.cumsum([len(r) for r in rows])
+    idx = np.array([b for r in rows for b in sorted(r)], np.int64)
+    a_of = np.repeat(np.arange(len(x)), np.diff(offsets))
+    r = np.linalg.norm(x[a_of] - x[idx], axis=1) if idx.size else np.zeros(0)
+    return offsets, idx, r

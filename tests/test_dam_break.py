@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from conftest import run_case_file, run_raw, still_water
+from conftest import pair_list, run_case_file, run_raw, still_water
 
 
 @pytest.fixture(scope="module")
@@ -42,17 +42,13 @@ def test_still_water_stays_hydrostatic(tmp_path):
 def test_front_is_the_main_pieces_not_a_thrown_particle():
     """A lattice column and a single particle 10 dx ahead of it: the front is the column's edge
     (the plausible wrong answer, the stray particle's x, is what the probe read before)."""
-    from scipy.spatial import cKDTree
     from sphkit_plugins.probes.dam_break_front import column_fluid, main_piece_front
 
     dx = 0.01
     i, j = np.meshgrid(np.arange(10), np.arange(20), indexing="ij")
     column = np.column_stack([(i.ravel() + 0.5) * dx, (j.ravel() + 0.5) * dx])
     x = np.vstack([column, [[column[:, 0].max() + 10 * dx, 0.5 * dx]]])
-    pairs = cKDTree(x).query_ball_point(x, 2.6 * dx)
-    offsets = np.cumsum([0] + [len(p) - 1 for p in pairs])
-    idx = np.array([b for a, p in enumerate(pairs) for b in sorted(p) if b != a])
-    r = np.linalg.norm(x[np.repeat(np.arange(len(x)), np.diff(offsets))] - x[idx], axis=1)
+    offsets, idx, r = pair_list(x, 2.6 * dx)
     sel = column_fluid(np.ones(len(x), np.int8), np.zeros(len(x), np.int8), 0)
     z = main_piece_front(x, sel, np.ones(len(x)), offsets, idx, r, 1.5 * dx)
     assert z == pytest.approx(9.5 * dx)

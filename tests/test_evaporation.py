@@ -215,4 +215,3 @@ def test_vapour_arrives_with_the_liquid_velocity_and_conserves_momentum():
     created = np.sum(dm * u)                                       # without the term
     assert abs(created) > 1e-3 * np.sum(np.abs(dm)) * 0.2          # the gas's speed times what it gains
     assert abs(created + np.sum(m * du)) < 1e-12 * abs(created)
-

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from scipy.spatial import cKDTree
 
+from conftest import pair_list
 from sphkit_plugins.probes.impact_outcome import ImpactOutcomeConfig, classify, measure
 from sphkit_plugins.probes.liquid_clusters import pieces
 
@@ -17,21 +17,6 @@ DX = 1.0e-6
 D = 20 * DX
 U = 2.0
 CFG = ImpactOutcomeConfig(phase="liquid")
-
-
-def pair_list(x: np.ndarray, radius: float):
-    """CSR pair list (offsets, idx, r) of every pair closer than radius, both directions."""
-    tree = cKDTree(x)
-    rows: list[list[int]] = [[] for _ in range(len(x))]
-    for a, b in tree.query_pairs(radius):
-        rows[a].append(b)
-        rows[b].append(a)
-    offsets = np.zeros(len(x) + 1, np.int64)
-    offsets[1:] = np.cumsum([len(r) for r in rows])
-    idx = np.array([b for r in rows for b in sorted(r)], np.int64)
-    a_of = np.repeat(np.arange(len(x)), np.diff(offsets))
-    r = np.linalg.norm(x[a_of] - x[idx], axis=1) if idx.size else np.zeros(0)
-    return offsets, idx, r
 
 
 def disc(center, radius) -> np.ndarray:
