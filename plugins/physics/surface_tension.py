@@ -39,7 +39,7 @@ SHARE_EVERY = 20
 
 
 class SurfaceTensionConfig(PluginConfig):
-    contact_angle: float | None = F(None, gt=0.0, lt=180.0,
+    contact_angle: float | None = F(None, gt=0.0, le=180.0,
                                     description="static contact angle at walls [deg], inside the liquid; none: no wetting model")
     normal_threshold: float = F(0.2, gt=0.0, le=1.0,
                                 description="|n| h above which a particle is on the interface")
