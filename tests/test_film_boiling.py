@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import case_from, run_raw
+from conftest import case_from, pair_list, run_raw
 from sphkit.case import load_raw
 from sphkit_plugins.physics.film_boiling import carried_particles, film_forces, release_vapour
 
@@ -130,3 +130,73 @@ def test_summation_density_next_to_a_wall_counts_the_walls_volume():
     rho0 = sim.phases["rho0"][0]
     assert near.sum() > 10
     assert np.max(np.abs(P["rho"][near] / rho0 - 1.0)) < 0.01
+
+
+def void_scene(gap: float):
+    """A liquid block (8 rows x 24 columns) `gap` dx above its lattice place on a 4-layer wall, at
+    a uniform pressure: (x, m, rho, p, phase, mobile, V_wall, rho_wall, pair list, rij, f)."""
+    from sphkit.kernels import CUBIC_SPLINE, w_and_f
+    cols = DX * np.arange(24)
+    liquid = np.array([[c, (0.5 + gap + i) * DX] for i in range(8) for c in cols])
+    wall = np.array([[c, -(0.5 + j) * DX] for j in range(4) for c in cols])
+    x = np.vstack([liquid, wall])
+    n, nl = len(x), len(liquid)
+    mobile = np.r_[np.ones(nl, np.int64), np.zeros(n - nl, np.int64)]
+    phase = np.zeros(n, np.int64)
+    rho = np.full(n, 690.0)
+    m = np.where(mobile == 1, 690.0 * DX * DX, 0.0)
+    p = np.full(n, 1.5e4)
+    V_wall = np.where(mobile == 0, DX * DX, 0.0)
+    rho_wall = np.full((n, 1), 690.0)
+    h = 1.3 * DX
+    offsets, idx, r = pair_list(x, 2.0 * h)
+    a_of = np.repeat(np.arange(n), np.diff(offsets))
+    rij = x[a_of] - x[idx]
+    f = np.array([w_and_f(rr, CUBIC_SPLINE, 2, h)[1] for rr in r])
+    return x, m, rho, p, phase, mobile, V_wall, rho_wall, offsets, idx, rij, f, a_of, h
+
+
+def momentum_pressure_force(x, m, rho, p, phase, mobile, V_wall, rho_wall, idx, rij, r, f, a_of):
+    """Vertical pressure acceleration of each particle from the momentum plugin's own Hu & Adams
+    pair functions (fluid-fluid and fluid-wall, no viscosity, no gravity)."""
+    from sphkit_plugins.physics.momentum import hu_adams, hu_adams_wall
+    n = len(x)
+    u = np.zeros((n, 2))
+    zero, g = np.zeros(1), np.zeros(2)
+    out = np.zeros(n)
+    for k, (a, b) in enumerate(zip(a_of, idx)):
+        if not mobile[a]:
+            continue
+        args = (a, b, r[k], f[k], rij[k, 0], rij[k, 1], 0.0, 2, 1.3 * DX, u)
+        if mobile[b]:
+            acc = hu_adams(*args, m, rho, p, phase, zero, np.ones(1), np.zeros(1, np.int64), 0.0, 0.0, 0.0)
+        else:
+            acc = hu_adams_wall(*args, u, m, rho, p, phase, zero, np.ones(1), np.full(1, 690.0), g,
+                                V_wall, rho_wall, 0.0, 0.0, True)
+        out[a] += acc[1]
+    return out
+
+
+def test_the_void_under_a_carried_liquid_does_not_pull_it_to_the_wall():
+    """The Hu & Adams force of a uniform pressure pulls a liquid block 0.3 dx above its lattice
+    place down into the gap (the space a vapour film would fill); the film's void support cancels
+    that pull on every particle it acts on, and a block at its lattice place gets (almost) none."""
+    from sphkit_plugins.physics.film_boiling import support_void
+    totals = {}
+    for gap in (0.3, 0.0):
+        x, m, rho, p, phase, mobile, V_wall, rho_wall, offsets, idx, rij, f, a_of, h = void_scene(gap)
+        r = np.linalg.norm(rij, axis=1)
+        pull = momentum_pressure_force(x, m, rho, p, phase, mobile, V_wall, rho_wall, idx, rij, r, f, a_of)
+        dudt = np.zeros_like(x)
+        reach = 2.0 * h - 0.5 * DX
+        totals[gap] = support_void(x, m, rho, p, phase, mobile, 0, np.full(1, 690.0), V_wall, rho_wall,
+                                   offsets, idx, rij, f, 0.0, reach, dudt)
+        inner = (mobile == 1) & (x[:, 0] > 4 * DX) & (x[:, 0] < 19 * DX)  # away from the block's sides
+        bottom = inner & (x[:, 1] < (1.0 + gap) * DX)
+        if gap > 0.0:
+            assert np.all(pull[bottom] < 0.0)  # the bottom row is pulled toward the wall
+            acted = inner & (dudt[:, 1] > 0.0)
+            assert bottom[acted].any() and not np.any(dudt[inner & (x[:, 1] - 0.0 >= reach), 1])
+            np.testing.assert_allclose(pull[acted] + dudt[acted, 1], 0.0, atol=1e-9 * np.abs(pull[bottom]).max())
+    # at its lattice place the block's kernel is full: the support is a few per cent of the gap's
+    assert abs(totals[0.0]) < 0.05 * totals[0.3]

@@ -62,6 +62,10 @@ class FilmBoilingConfig(PluginConfig):
                                                "false (measured: unstable, see the module docstring): the "
                                                "liquid keeps that mass and film_vapour_mass reports it")
     cfl: float = F(0.2, gt=0.0, le=0.5, description="dt <= cfl sqrt(m delta / (4 F)) over the carried particles")
+    void_support: bool = F(True, description="the space the particles leave empty between the liquid and the wall "
+                                             "is vapour: the liquid there is not pulled into it by its own "
+                                             "pressure (false: the bare particle sum, measured to hold the drop "
+                                             "down; docs/impact.md)")
 
 
 @njit(cache=True)
@@ -108,6 +112,34 @@ def film_forces(idx, x, m, T_wall_w, T_B, h_v, k_v, mu_v, rho_v, y_w, dx, delta_
             stiff = max(stiff, 4.0 * force / (m[a] * d))
         start = end
     return collapsed, thinnest, stiff
+
+
+@njit(cache=True)
+def support_void(x, m, rho, p, phase, mobile, liquid, rho0, V_wall, rho_wall, offsets, nb, rij, f, y_w, reach,
+                 dudt):
+    """Liquid particles within `reach` of the wall: cancel the wall-normal part of the pull of
+    their own pressure into the empty space below them, so that space acts as vapour at their
+    pressure. The Hu & Adams force of a uniform pressure p_a on a is -(p_a/m_a) G_a with
+    G_a = sum_b (V_a^2 + V_b^2) grad_a W_ab (walls with the volume the momentum plugin gives
+    them); G_a = 0 in a full kernel, and points away from a void. Returns the total force [N/m]."""
+    total = 0.0
+    for a in range(x.shape[0]):
+        if mobile[a] != 1 or phase[a] != liquid or x[a, 1] - y_w >= reach:
+            continue
+        ka = phase[a]
+        va = m[a] / rho[a]
+        g = 0.0
+        for k in range(offsets[a], offsets[a + 1]):
+            b = nb[k]
+            if mobile[b]:
+                vb = m[b] / rho[b]
+            else:
+                vb = rho0[ka] * V_wall[b] / rho_wall[b, ka]
+            g += (va * va + vb * vb) * f[k] * rij[k, 1]
+        if g > 0.0:
+            dudt[a, 1] += p[a] * g / m[a]
+            total += p[a] * g
+    return total
 
 
 @njit(cache=True)
@@ -193,6 +225,7 @@ class FilmBoiling(Physics):
         self.carried_max = 0
         self.thinnest = np.inf
         self.film_mass = 0.0
+        self.support = self.support_max = 0.0
         sim.shared["film_carried"] = 0
         sim.shared["film_collapsed"] = 0
         sim.shared["film_heat_flow"] = 0.0
@@ -221,6 +254,12 @@ class FilmBoiling(Physics):
         collapsed, thinnest, self.stiff = film_forces(
             self.idx, P["x"], P["m"], self.T_w, self.T_B, self.h_v, c.k_vapour, c.mu_vapour, self.rho_v,
             c.wall_y, sim.dx, c.delta_min, P.rate("u"), mdot)
+        if c.void_support:
+            reach = 2.0 * sim.h - 0.5 * sim.dx  # the first wall layer (dx/2 below the surface) in the kernel
+            self.support = support_void(P["x"], P["m"], P["rho"], P["p"], P["phase"], P["mobile"], self.liquid,
+                                        sim.phases["rho0"], P["V_wall"], P["rho_wall"], nb.offsets, nb.idx,
+                                        nb.rij, nb.f, c.wall_y, reach, P.rate("u"))
+            self.support_max = max(self.support_max, self.support)
         if c.vapour_to_gas:
             release_vapour(self.idx, mdot, nb.offsets, nb.idx, nb.w, P["phase"], self.gas_role, P["m"],
                            P["rho"], P["Y"], P.rate("m"), P.rate("rho"), P.rate("Y"))
@@ -249,7 +288,8 @@ class FilmBoiling(Physics):
             return {"value": v, "reference": nan, "error": nan, "tolerance": nan}
         return {"film_carried_max": metric(self.carried_max), "film_collapsed_max": metric(self.collapsed_max),
                 "film_thinnest_um": metric(self.thinnest * 1e6 if np.isfinite(self.thinnest) else nan),
-                "film_vapour_mass": metric(self.film_mass), "film_vapour_density": metric(self.rho_v)}
+                "film_vapour_mass": metric(self.film_mass), "film_vapour_density": metric(self.rho_v),
+                "film_void_support_max": metric(self.support_max)}
 
 
 @hookimpl
