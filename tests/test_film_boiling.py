@@ -134,7 +134,7 @@ def test_summation_density_next_to_a_wall_counts_the_walls_volume():
 
 def void_scene(gap: float):
     """A liquid block (8 rows x 24 columns) `gap` dx above its lattice place on a 4-layer wall, at
-    a uniform pressure: (x, m, rho, p, phase, mobile, V_wall, rho_wall, pair list, rij, f)."""
+    a uniform pressure: (x, m, rho, p, phase, mobile, V_wall, rho_wall, offsets, idx, rij, f, a_of, h)."""
     from sphkit.kernels import CUBIC_SPLINE, w_and_f
     cols = DX * np.arange(24)
     liquid = np.array([[c, (0.5 + gap + i) * DX] for i in range(8) for c in cols])
@@ -196,7 +196,7 @@ def test_the_void_under_a_carried_liquid_does_not_pull_it_to_the_wall():
         if gap > 0.0:
             assert np.all(pull[bottom] < 0.0)  # the bottom row is pulled toward the wall
             acted = inner & (dudt[:, 1] > 0.0)
-            assert bottom[acted].any() and not np.any(dudt[inner & (x[:, 1] - 0.0 >= reach), 1])
+            assert bottom[acted].any() and not np.any(dudt[inner & (x[:, 1] >= reach), 1])
             np.testing.assert_allclose(pull[acted] + dudt[acted, 1], 0.0, atol=1e-9 * np.abs(pull[bottom]).max())
     # at its lattice place the block's kernel is full: the support is a few per cent of the gap's
     assert abs(totals[0.0]) < 0.05 * totals[0.3]

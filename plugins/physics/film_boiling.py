@@ -121,12 +121,13 @@ def support_void(x, m, rho, p, phase, mobile, liquid, rho0, V_wall, rho_wall, of
     their own pressure into the empty space below them, so that space acts as vapour at their
     pressure. The Hu & Adams force of a uniform pressure p_a on a is -(p_a/m_a) G_a with
     G_a = sum_b (V_a^2 + V_b^2) grad_a W_ab (walls with the volume the momentum plugin gives
-    them); G_a = 0 in a full kernel, and points away from a void. Returns the total force [N/m]."""
+    them); G_a = 0 in a full kernel, and points away from a void. Exact for the hu_adams form
+    (the test holds it against that form's pair functions), not for volume_product. Returns the
+    total force [N/m]."""
     total = 0.0
     for a in range(x.shape[0]):
         if mobile[a] != 1 or phase[a] != liquid or x[a, 1] - y_w >= reach:
             continue
-        ka = phase[a]
         va = m[a] / rho[a]
         g = 0.0
         for k in range(offsets[a], offsets[a + 1]):
@@ -134,7 +135,7 @@ def support_void(x, m, rho, p, phase, mobile, liquid, rho0, V_wall, rho_wall, of
             if mobile[b]:
                 vb = m[b] / rho[b]
             else:
-                vb = rho0[ka] * V_wall[b] / rho_wall[b, ka]
+                vb = rho0[liquid] * V_wall[b] / rho_wall[b, liquid]
             g += (va * va + vb * vb) * f[k] * rij[k, 1]
         if g > 0.0:
             dudt[a, 1] += p[a] * g / m[a]
