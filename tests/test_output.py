@@ -384,3 +384,40 @@ def test_fluid_in_tension_is_counted_and_warned_with_two_phases():
     P["p"][np.flatnonzero(P["mobile"] == 1)[::10]] = -1.0
     guards.check(sim)
     assert guards.tension > 0.05 and not guards.warnings
+
+
+def test_a_reader_holding_the_result_open_does_not_stop_the_run(tmp_path):
+    """A user (a script, ParaView) reading result.h5 while the run appends: HDF5's file lock
+    made the writer's next open fail with BlockingIOError, and the run died with it (seen on
+    the 50 m/s impact, December 2026). The writer does not take the lock: it is the file's
+    only writer."""
+    import subprocess
+    import sys
+
+    import numpy as np
+
+    from sphkit.output.hdf5 import ResultFile
+    from sphkit.particles import CORE_FIELDS, Particles
+
+    n = 4
+    P = Particles(2, n, list(CORE_FIELDS))
+    P["id"][:] = np.arange(n)
+    P["mobile"][:] = 1
+    result = ResultFile(tmp_path / "result.h5", "{}", None)
+    result.write(P, 0.0, 0)
+    # another process reads with h5py's default lock and holds the file until told to stop
+    hold = ("import sys, h5py\n"
+            f"f = h5py.File({str(tmp_path / 'result.h5')!r}, 'r')\n"
+            "print(len(f['snapshots']), flush=True)\n"
+            "sys.stdin.readline()\n")
+    reader = subprocess.Popen([sys.executable, "-c", hold], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    try:
+        assert reader.stdout.readline().strip() == "1"
+        result.write(P, 1.0, 1)
+        result.write_series("probe", {"t": np.arange(3.0)})
+        result.write_attrs(status="completed")
+    finally:
+        reader.communicate("\n", timeout=30)
+    with h5py.File(tmp_path / "result.h5", "r") as f:
+        assert sorted(f["snapshots"]) == ["000000", "000001"]
+        assert f.attrs["status"] == "completed"

@@ -22,6 +22,12 @@ def versions() -> dict[str, str]:
             "pluggy": pluggy.__version__}
 
 
+def open_for_writing(path: Path, mode: str) -> h5py.File:
+    """The run is the file's only writer, so it takes no HDF5 file lock: with the lock, any
+    reader holding the file open (a script, ParaView) made the next append fail and the run die."""
+    return h5py.File(path, mode, locking=False)
+
+
 class ResultFile:
     """Appends snapshots to DIR/result.h5 and keeps the list for the XDMF sidecar."""
 
@@ -30,7 +36,7 @@ class ResultFile:
         self.fields = fields
         #: (group, t, step, {field: (shape, dtype, is a spatial vector)}) for the XDMF sidecar
         self.snapshots: list[tuple[str, float, int, dict[str, tuple]]] = []
-        with h5py.File(self.path, "w") as f:
+        with open_for_writing(self.path, "w") as f:
             f.attrs["case"] = case_json
             f.attrs["versions"] = json.dumps(versions())
             f.attrs["created"] = datetime.now(timezone.utc).isoformat()
@@ -43,7 +49,7 @@ class ResultFile:
         was killed after its last checkpoint) are removed and will be written again."""
         self = cls.__new__(cls)
         self.path, self.fields, self.snapshots = Path(path), fields, []
-        with h5py.File(self.path, "a") as f:
+        with open_for_writing(self.path, "a") as f:
             for name in sorted(f["snapshots"]):
                 g = f["snapshots"][name]
                 if "step" not in g.attrs or "x" not in g or int(g.attrs["step"]) > upto_step:
@@ -57,7 +63,7 @@ class ResultFile:
         """Write every (or the chosen) field of the current state; return the group name."""
         name = f"{len(self.snapshots):06d}"
         shapes = {}
-        with h5py.File(self.path, "a") as f:
+        with open_for_writing(self.path, "a") as f:
             g = f["snapshots"].create_group(name)
             g.attrs["time"] = t
             g.attrs["step"] = step
@@ -75,7 +81,7 @@ class ResultFile:
         return name
 
     def write_series(self, group: str, series: dict[str, np.ndarray]) -> None:
-        with h5py.File(self.path, "a") as f:
+        with open_for_writing(self.path, "a") as f:
             g = f.require_group("series").require_group(group)
             for key, arr in series.items():
                 if key in g:
@@ -83,6 +89,6 @@ class ResultFile:
                 g.create_dataset(key, data=np.asarray(arr))
 
     def write_attrs(self, **attrs) -> None:
-        with h5py.File(self.path, "a") as f:
+        with open_for_writing(self.path, "a") as f:
             for k, v in attrs.items():
                 f.attrs[k] = v
