@@ -91,6 +91,29 @@ def test_interface_repulsion_follows_the_scene(case_raw):
     assert p_int == pytest.approx(0.02 * sigma / 5.0e-4, rel=1e-6)
 
 
+def test_artificial_viscosity_follows_the_cell_reynolds_number(case_raw):
+    """auto: the smallest alpha with U h / (nu + alpha h c / 8) = 35 in 2D where a fluid's own
+    viscosity leaves the cell Reynolds number above that (the 50 m/s impact: 351), 0 where it
+    does not (the 2 m/s impact: 14), and what the case says when it says it."""
+    fast = case_from(case_raw("drop_impact/cold_50ms.yaml"))
+    scene = fast.scene
+    liquid = scene.phases["liquid"]
+    nu, c = liquid["mu"] / liquid["rho0"], 1000.0           # the case's liquid sound speed
+    momentum = fast.physics_named("momentum")
+    alpha, why = momentum.artificial_viscosity(scene, {"liquid": c, "gas": 1.2e4})
+    assert 50.0 * scene.h / (nu + alpha * scene.h * c / 8.0) == pytest.approx(35.0, rel=1e-9)
+    assert 0.005 < alpha < 0.02 and "liquid" in why
+    assert 50.0 * scene.h / nu > 300.0                       # it is needed: Re_h with mu alone
+
+    slow = case_from(case_raw("drop_impact/cold_2ms.yaml"))
+    alpha, why = slow.physics_named("momentum").artificial_viscosity(slow.scene, {"liquid": 40.0, "gas": 980.0})
+    assert alpha == 0.0 and "auto: 0" in why
+
+    given = case_from(case_raw("drop_impact/cold_50ms.yaml", physics__momentum__alpha=0.05))
+    assert given.physics_named("momentum").artificial_viscosity(given.scene, {"liquid": c, "gas": 1.2e4})[0] == 0.05
+    assert "artificial viscosity: alpha 0.05" in format_plan(given)
+
+
 # the second case checks the check (without the repulsion the same test must fail): -m slow,
 # to keep the suite under five minutes on two cores
 @pytest.mark.parametrize("repulsion, holds", [(None, True),

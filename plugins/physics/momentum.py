@@ -43,6 +43,11 @@ from sphkit.api import Field, PairTerm, PhaseProperty, Physics, PluginConfig, ho
 from sphkit.operators import component, dot_diff, dot_r
 
 FORMS = {"seed": 0, "monaghan": 1, "tic": 2, "hu_adams": 3, "volume_product": 4}
+#: auto artificial viscosity: the largest cell Reynolds number U h / nu_total left undamped
+#: (measured on the 50 m/s cold impact, 16 per D: at alpha = 0, Re_h = 290, the liquid next to
+#: the gas trapped under the drop went into tension and the run blew apart by 0.6 D/U; at
+#: alpha = 0.01, Re_h = 35, and 0.05, Re_h = 8, it did not; docs/impact.md)
+CELL_REYNOLDS_MAX = 35.0
 #: default interface repulsion eps in p_int = eps sigma / R_L (measured choice;
 #: docs/interface.md)
 AUTO_REPULSION = 0.05
@@ -54,7 +59,10 @@ class MomentumConfig(PluginConfig):
                             "hu_adams (multiphase volume form), or volume_product (hu_adams with 2 V_a V_b in "
                             "place of V_a^2 + V_b^2); auto: with two fluid phases "
                             "hu_adams (planar, 3D) or volume_product (axisymmetric), else seed")
-    alpha: float = F(0.0, ge=0.0, le=2.0, description="Monaghan artificial viscosity alpha")
+    alpha: float | Literal["auto"] = F(
+        "auto", description="Monaghan artificial viscosity alpha; auto: the smallest alpha that keeps every fluid's "
+                            f"cell Reynolds number U h / (nu + alpha h c / (2 (d + 2))) at or below {CELL_REYNOLDS_MAX:g} "
+                            "(U: the fastest initial speed), 0 where its own viscosity does")
     eta: float = F(0.01, gt=0.0, le=0.1, description="regulariser eta / h^2")
     interface_repulsion: float | None = F(
         None, ge=0.0, le=10.0,
@@ -331,7 +339,7 @@ class Momentum(Physics):
     axisymmetric = True
     summary = "pressure gradient, artificial and laminar viscosity, gravity"
     Config = MomentumConfig
-    requires = ("p_r",)
+    requires = ("p_r", "c")
     phase_properties = {"mu": PhaseProperty(0.0, "dynamic viscosity mu [Pa s]", ge=0.0)}
 
     @classmethod
@@ -351,7 +359,31 @@ class Momentum(Physics):
         nu = self._nu_max(scene.phases)
         return 0.125 * scene.h ** 2 / nu if nu > 0 else None
 
+    def artificial_viscosity(self, scene, sound_speeds: dict[str, float]) -> tuple[float, str]:
+        """(alpha, why): the case's alpha, or the smallest that keeps every fluid's cell Reynolds
+        number U h / (nu + alpha h c / (2 (d + 2))) at or below CELL_REYNOLDS_MAX, U the fastest
+        initial speed (Monaghan's Pi_ab acts as a viscosity alpha h c / (2 (d + 2)))."""
+        if self.config.alpha != "auto":
+            return float(self.config.alpha), "set in the case"
+        u, h, d = scene.max_speed, scene.h, scene.dim
+        need = {}
+        for name in scene.fluid_phases:
+            props = scene.phases[name]
+            nu = (props.get("mu") or 0.0) / props["rho0"]
+            c = sound_speeds[name]
+            need[name] = max(0.0, 2.0 * (d + 2) * (u * h / CELL_REYNOLDS_MAX - nu) / (h * c)) if c > 0 else 0.0
+        if not need or max(need.values()) == 0.0:
+            return 0.0, (f"auto: 0, every fluid's own viscosity keeps its cell Reynolds number U h / nu "
+                         f"at or below {CELL_REYNOLDS_MAX:g} (U = {u:.3g} m/s)")
+        name = max(need, key=need.get)
+        props = scene.phases[name]
+        re_h = u * h * props["rho0"] / (props.get("mu") or 0.0) if props.get("mu") else float("inf")
+        return need[name], (f"auto: {need[name]:.3g}, so that {name}'s cell Reynolds number U h / nu_total is "
+                            f"{CELL_REYNOLDS_MAX:g} (U = {u:.3g} m/s; {re_h:.3g} with its own viscosity)")
+
     def setup(self, sim):
+        cs = dict(zip(sim.phases.names, sim.phases["c"]))
+        self.alpha, self.alpha_why = self.artificial_viscosity(sim.scene, cs)
         self.mu = np.nan_to_num(sim.phases["mu"])
         self.nu_max = self._nu_max(sim.scene.phases)
         self.form = FORMS[self.resolved_form(sim.scene)]
@@ -408,6 +440,12 @@ class Momentum(Physics):
         if form == "volume_product" and scene.axisymmetric:
             note += f"; axisymmetric pressure force: {self.config.axisymmetric_pressure}"
         notes = [note]
+        if self.config.alpha == "auto":
+            notes.append(f"artificial viscosity: auto, the smallest alpha keeping every fluid's cell Reynolds number "
+                         f"U h / nu_total at or below {CELL_REYNOLDS_MAX:g} (U = {scene.max_speed:.3g} m/s; the value "
+                         "needs the sound speeds, so it is chosen at setup and written to summary.json as momentum_alpha)")
+        else:
+            notes.append(f"artificial viscosity: alpha {self.config.alpha:g} (set in the case)")
         if form in ("hu_adams", "volume_product"):
             p_int, why = self.interface_pressure(scene)
             notes.append(f"interface repulsion {p_int:.4g} Pa = {why}" if p_int > 0 else f"interface repulsion {why}")
@@ -437,10 +475,14 @@ class Momentum(Physics):
         return terms
 
     def pair_args(self, sim):
-        return {"alpha": self.config.alpha, "eta2": self.config.eta * sim.h ** 2, "form": self.form,
+        return {"alpha": self.alpha, "eta2": self.config.eta * sim.h ** 2, "form": self.form,
                 "mu": self.mu,
                 "p_int": self.p_interface, "g": sim.gravity,
                 "wall_own": self.config.wall_pressure == "own"}
+
+    def diagnostics(self, sim):
+        nan = float("nan")
+        return {"momentum_alpha": {"value": self.alpha, "reference": nan, "error": nan, "tolerance": nan}}
 
     def dt_limit(self, sim):
         P = sim.particles
