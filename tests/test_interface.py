@@ -114,50 +114,6 @@ def test_artificial_viscosity_follows_the_cell_reynolds_number(case_raw):
     assert "artificial viscosity: alpha 0.05" in format_plan(given)
 
 
-def test_gauge_gas_pressure_removes_the_background_push_on_a_disordered_gas():
-    """A disordered gas (positions jittered by 0.1 dx) next to a liquid, all at the background
-    pressure p_r = 3.75e7 Pa of the 50 m/s impacts: with the full pair pressure the Hu & Adams
-    force's zeroth-order error accelerates the gas particles by ~1e12 m/s^2 (the pump measured in
-    docs/impact.md); with `gas_pressure: gauge` the gas particles feel p~ - p_r, zero here, and
-    the liquid's force is the same as with the full pressure."""
-    from conftest import pair_list
-    from sphkit.kernels import CUBIC_SPLINE, w_and_f
-    from sphkit_plugins.physics.momentum import hu_adams
-
-    dx, p_r = 3.125e-6, 3.75e7
-    rng = np.random.default_rng(3)
-    g = dx * (np.arange(12) + 0.5)
-    x = np.array([(a, b) for a in g for b in g]) + rng.uniform(-0.1, 0.1, (144, 2)) * dx
-    phase = (x[:, 0] > 6 * dx).astype(np.int64)                   # 0 liquid (left), 1 gas (right)
-    rho0 = np.array([692.0, 1.2])
-    rho = rho0[phase].copy()
-    m = rho * dx * dx
-    p = np.full(len(x), p_r)
-    h = 1.3 * dx
-    offsets, idx, r = pair_list(x, 2.0 * h)
-    a_of = np.repeat(np.arange(len(x)), np.diff(offsets))
-    rij = x[a_of] - x[idx]
-    f = np.array([w_and_f(rr, CUBIC_SPLINE, 2, h)[1] for rr in r])
-    u = np.zeros_like(x)
-    zeros = np.zeros(2)
-
-    def accelerations(p_gauge):
-        acc = np.zeros_like(x)
-        for k, (a, b) in enumerate(zip(a_of, idx)):
-            ax, ay, _ = hu_adams(a, b, r[k], f[k], rij[k, 0], rij[k, 1], 0.0, 2, h, u, m, rho, p, phase,
-                                 zeros, np.ones(2), np.zeros(2, np.int64), 0.0, 0.0, 0.0, p_gauge)
-            acc[a] += (ax, ay)
-        return np.linalg.norm(acc, axis=1)
-
-    inner = (x[:, 0] > 2.5 * h) & (x[:, 0] < 12 * dx - 2.5 * h) & (x[:, 1] > 2.5 * h) & (x[:, 1] < 12 * dx - 2.5 * h)
-    gas, liquid = inner & (phase == 1), inner & (phase == 0)
-    full = accelerations(np.zeros(2))
-    gauge = accelerations(np.array([0.0, p_r]))
-    assert np.median(full[gas]) > 1e8                 # the push: p_r / (rho_g dx) times the disorder
-    assert np.max(gauge[gas]) < 1e-6 * np.median(full[gas])
-    assert np.allclose(gauge[liquid], full[liquid], rtol=1e-12)
-
-
 # the second case checks the check (without the repulsion the same test must fail): -m slow,
 # to keep the suite under five minutes on two cores
 @pytest.mark.parametrize("repulsion, holds", [(None, True),

@@ -48,8 +48,6 @@ FORMS = {"seed": 0, "monaghan": 1, "tic": 2, "hu_adams": 3, "volume_product": 4}
 #: the gas trapped under the drop went into tension and the run blew apart by 0.6 D/U; at
 #: alpha = 0.01, Re_h = 35, and 0.05, Re_h = 8, it did not; docs/impact.md)
 CELL_REYNOLDS_MAX = 35.0
-#: gas_pressure: gauge applies to phases lighter than this fraction of the heaviest fluid
-LIGHT_FRACTION = 0.1
 #: default interface repulsion eps in p_int = eps sigma / R_L (measured choice;
 #: docs/interface.md)
 AUTO_REPULSION = 0.05
@@ -76,12 +74,6 @@ class MomentumConfig(PluginConfig):
                               "the force conjugate to the continuity equation with its hoop term, "
                               "-sum_b V_b (r_a + r_b) p~ grad W / (rho_a r_a) + p_a / (rho_a r_a) e_r "
                               "(conserves axial momentum; measured in docs/axisymmetric.md, not the default)")
-    gas_pressure: Literal["full", "gauge"] = F(
-        "full", description="multiphase forms: full, every particle feels the pair pressure p~; gauge, a phase "
-                            f"lighter than {LIGHT_FRACTION:g} of the heaviest fluid feels p~ - p_r (its own "
-                            "background pressure) in its own force, so a large p_r no longer pushes it through "
-                            "the zeroth-order error of the gradient (the heavy phases keep p~; not momentum "
-                            "conserving across the interface by p_r times that error; docs/impact.md)")
     wall_pressure: Literal["own", "extrapolated"] = F(
         "own", description="hu_adams form next to walls: own, the particle's pressure carried hydrostatically "
                            "to the wall particle; extrapolated, the wall's Adami pressure (mixes the phases at a contact line)")
@@ -156,20 +148,20 @@ def pair_pressure(a, b, ka, kb, rho, p, p_int):
 
 
 @njit(inline="always")
-def wall_pair_pressure(a, b, rx, ry, rz, dim, rho, p, g, wall_own, p_off=0.0):
+def wall_pair_pressure(a, b, rx, ry, rz, dim, rho, p, g, wall_own):
     """The multiphase forms' pressure next to a wall particle: a's own carried hydrostatically
     to the wall (p_w = p_a + rho_a g.(x_w - x_a), x_w - x_a = -r_ab; never pulls), or the
     mean with the wall's Adami pressure."""
     if wall_own:
-        return max(p[a] - p_off - 0.5 * rho[a] * dot_r(g, rx, ry, rz, dim), 0.0)
-    return 0.5 * (p[a] + p[b]) - p_off
+        return max(p[a] - 0.5 * rho[a] * dot_r(g, rx, ry, rz, dim), 0.0)
+    return 0.5 * (p[a] + p[b])
 
 
 @njit(inline="always")
-def interface_pair(a, b, ka, kb, r, rx, ry, rz, dim, h, u, rho, p, mu, c, alpha, eta2, p_int, p_gauge):
+def interface_pair(a, b, ka, kb, r, rx, ry, rz, dim, h, u, rho, p, mu, c, alpha, eta2, p_int):
     """What the multiphase forms share: the inter-particle pressure p~ (pair_pressure),
     Monaghan's Pi_ab and the harmonic viscosity."""
-    pab = pair_pressure(a, b, ka, kb, rho, p, p_int) - p_gauge[ka]
+    pab = pair_pressure(a, b, ka, kb, rho, p, p_int)
     udotr = dot_diff(u, a, b, rx, ry, rz, dim)
     pi_ab = artificial_viscosity(udotr, 1.0 / (r * r + eta2), alpha, h, 0.5 * (c[ka] + c[kb]),
                                  0.5 * (rho[a] + rho[b]))
@@ -179,7 +171,7 @@ def interface_pair(a, b, ka, kb, r, rx, ry, rz, dim, h, u, rho, p, mu, c, alpha,
 
 
 @njit(inline="always")
-def hu_adams(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, alpha, eta2, p_int, p_gauge):
+def hu_adams(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, alpha, eta2, p_int):
     """No viscous term across an evaporating interface (one side a gas the liquid feeds,
     continuity's `fed`): the normal velocity jumps by the Stefan flow there, and taken as a
     velocity difference it dragged the liquid's surface particles out into the gas (static
@@ -192,8 +184,7 @@ def hu_adams(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, al
     va = m[a] / rho[a]
     vb = m[b] / rho[b]
     vv = va * va + vb * vb
-    pab, pi_ab, eta_ab = interface_pair(a, b, ka, kb, r, rx, ry, rz, dim, h, u, rho, p, mu, c, alpha, eta2, p_int,
-                                        p_gauge)
+    pab, pi_ab, eta_ab = interface_pair(a, b, ka, kb, r, rx, ry, rz, dim, h, u, rho, p, mu, c, alpha, eta2, p_int)
     fp = -(vv / m[a] * pab + m[b] * pi_ab) * f
     visc = vv / m[a] * eta_ab * f
     if fed[ka] != fed[kb]:  # no viscous coupling across an evaporating interface
@@ -202,7 +193,7 @@ def hu_adams(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, al
 
 
 @njit(inline="always")
-def volume_product(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, alpha, eta2, p_int, p_gauge):
+def volume_product(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, alpha, eta2, p_int):
     """Hu & Adams' multiphase form with the product of the volumes, 2 V_a V_b, in place of
     V_a^2 + V_b^2:
 
@@ -218,8 +209,7 @@ def volume_product(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, f
     floor in the planar impact: 2 particles at 2.7 us; p~ does not.)"""
     ka, kb = phase[a], phase[b]
     vb = m[b] / rho[b]
-    pab, pi_ab, eta_ab = interface_pair(a, b, ka, kb, r, rx, ry, rz, dim, h, u, rho, p, mu, c, alpha, eta2, p_int,
-                                        p_gauge)
+    pab, pi_ab, eta_ab = interface_pair(a, b, ka, kb, r, rx, ry, rz, dim, h, u, rho, p, mu, c, alpha, eta2, p_int)
     vv = 2.0 * vb / rho[a]  # 2 V_a V_b / m_a
     fp = -(vv * pab + m[b] * pi_ab) * f
     visc = vv * eta_ab * f
@@ -230,14 +220,14 @@ def volume_product(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, f
 
 @njit(inline="always")
 def product_wall(a, b, r, f, rx, ry, rz, dim, h, u, u_bc, m, rho, p, phase, mu, c, rho0, g,
-                 V_wall, rho_wall, alpha, eta2, wall_own, p_gauge):
+                 V_wall, rho_wall, alpha, eta2, wall_own):
     """The wall term of the volume_product form: volume rho_0,a V_w / rho_w,a, viscosity mu_a
     against the mirrored velocity; pressure as in hu_adams_wall."""
     ka = phase[a]
     rho_w = rho_wall[b, ka]
     m_w = rho0[ka] * V_wall[b]
     vb = m_w / rho_w
-    pab = wall_pair_pressure(a, b, rx, ry, rz, dim, rho, p, g, wall_own, p_gauge[ka])
+    pab = wall_pair_pressure(a, b, rx, ry, rz, dim, rho, p, g, wall_own)
     udotr = dot_diff(u, a, b, rx, ry, rz, dim)
     pi_ab = artificial_viscosity(udotr, 1.0 / (r * r + eta2), alpha, h, c[ka], 0.5 * (rho[a] + rho_w))
     vv = 2.0 * vb / rho[a]
@@ -247,7 +237,7 @@ def product_wall(a, b, r, f, rx, ry, rz, dim, h, u, u_bc, m, rho, p, phase, mu, 
 
 @njit(inline="always")
 def hu_adams_wall(a, b, r, f, rx, ry, rz, dim, h, u, u_bc, m, rho, p, phase, mu, c, rho0, g,
-                  V_wall, rho_wall, alpha, eta2, wall_own, p_gauge):
+                  V_wall, rho_wall, alpha, eta2, wall_own):
     """A wall particle with the fluid's own coefficients: volume rho_0,a V_w / rho_w,a,
     viscosity mu_a against the mirrored velocity; pressure a's own carried to the wall."""
     ka = phase[a]
@@ -256,7 +246,7 @@ def hu_adams_wall(a, b, r, f, rx, ry, rz, dim, h, u, u_bc, m, rho, p, phase, mu,
     va = m[a] / rho[a]
     vb = m_w / rho_w
     vv = va * va + vb * vb
-    pab = wall_pair_pressure(a, b, rx, ry, rz, dim, rho, p, g, wall_own, p_gauge[ka])
+    pab = wall_pair_pressure(a, b, rx, ry, rz, dim, rho, p, g, wall_own)
     udotr = dot_diff(u, a, b, rx, ry, rz, dim)
     pi_ab = artificial_viscosity(udotr, 1.0 / (r * r + eta2), alpha, h, c[ka], 0.5 * (rho[a] + rho_w))
     fp = -(vv / m[a] * pab + m_w * pi_ab) * f
@@ -391,22 +381,10 @@ class Momentum(Physics):
         return need[name], (f"auto: {need[name]:.3g}, so that {name}'s cell Reynolds number U h / nu_total is "
                             f"{CELL_REYNOLDS_MAX:g} (U = {u:.3g} m/s; {re_h:.3g} with its own viscosity)")
 
-    def gauge_pressures(self, scene, p_r: np.ndarray, names: list[str]) -> np.ndarray:
-        """Per phase, what its own pressure force subtracts from p~: p_r for the light phases
-        with `gas_pressure: gauge`, else 0."""
-        out = np.zeros(len(names))
-        if self.config.gas_pressure == "gauge" and scene.fluid_phases:
-            heavy = max(scene.phases[k]["rho0"] for k in scene.fluid_phases)
-            for i, name in enumerate(names):
-                if name in scene.fluid_phases and scene.phases[name]["rho0"] < LIGHT_FRACTION * heavy:
-                    out[i] = p_r[i]
-        return out
-
     def setup(self, sim):
         cs = dict(zip(sim.phases.names, sim.phases["c"]))
         self.alpha, self.alpha_why = self.artificial_viscosity(sim.scene, cs)
         self.mu = np.nan_to_num(sim.phases["mu"])
-        self.p_gauge = self.gauge_pressures(sim.scene, np.asarray(sim.phases["p_r"], dtype=float), sim.phases.names)
         self.nu_max = self._nu_max(sim.scene.phases)
         self.form = FORMS[self.resolved_form(sim.scene)]
         self.p_interface = (self.interface_pressure(sim.scene)[0]
@@ -480,10 +458,10 @@ class Momentum(Physics):
                       "volume_product": (volume_product, product_wall)}.get(form, (single_phase, single_phase_wall))
         common = ("alpha", "eta2", "mu")
         terms = [PairTerm("pressure_viscosity", "fluid-fluid", into=("rate:u",), pair=pair,
-                          args=common + (("p_int", "p_gauge") if multiphase else ("form",)))]
+                          args=common + (("p_int",) if multiphase else ("form",)))]
         if scene.n_wall:
             terms.append(PairTerm("wall", "fluid-wall", into=("rate:u",), pair=wall,
-                                  args=common + (("g", "wall_own", "p_gauge") if multiphase else ("form",))))
+                                  args=common + (("g", "wall_own") if multiphase else ("form",))))
         terms.append(PairTerm("gravity", "fluid", finish=gravity, writes=("rate:u",), args=("g",)))
         if scene.axisymmetric and form == "volume_product" and self.config.axisymmetric_pressure == "ring":
             terms.append(PairTerm("ring_pressure", "fluid-fluid", pair=ring_pressure_pair, sums=2,
@@ -499,7 +477,7 @@ class Momentum(Physics):
     def pair_args(self, sim):
         return {"alpha": self.alpha, "eta2": self.config.eta * sim.h ** 2, "form": self.form,
                 "mu": self.mu,
-                "p_int": self.p_interface, "p_gauge": self.p_gauge, "g": sim.gravity,
+                "p_int": self.p_interface, "g": sim.gravity,
                 "wall_own": self.config.wall_pressure == "own"}
 
     def diagnostics(self, sim):
