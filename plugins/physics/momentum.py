@@ -44,9 +44,10 @@ from sphkit.operators import component, dot_diff, dot_r
 
 FORMS = {"seed": 0, "monaghan": 1, "tic": 2, "hu_adams": 3, "volume_product": 4}
 #: auto artificial viscosity: the largest cell Reynolds number U h / nu_total left undamped
-#: (measured on the 50 m/s cold impact, 16 per D: at alpha = 0, Re_h = 290, the liquid next to
-#: the gas trapped under the drop went into tension and the run blew apart by 0.6 D/U; at
-#: alpha = 0.01, Re_h = 35, and 0.05, Re_h = 8, it did not; docs/impact.md)
+#: (measured on the 50 m/s cold impact, 16 per D: at alpha = 0, Re_h = 351, the liquid next to
+#: the gas trapped under the drop went into tension and the run blew apart by 0.7 us; at
+#: alpha = 0.005, Re_h = 65, it went into tension by 1.2 us; at 0.01 (35) and 0.05 (8) it did
+#: not; checked on the hot 50 m/s impact; docs/impact.md)
 CELL_REYNOLDS_MAX = 35.0
 #: default interface repulsion eps in p_int = eps sigma / R_L (measured choice;
 #: docs/interface.md)
@@ -383,7 +384,7 @@ class Momentum(Physics):
 
     def setup(self, sim):
         cs = dict(zip(sim.phases.names, sim.phases["c"]))
-        self.alpha, self.alpha_why = self.artificial_viscosity(sim.scene, cs)
+        self.alpha = self.artificial_viscosity(sim.scene, cs)[0]
         self.mu = np.nan_to_num(sim.phases["mu"])
         self.nu_max = self._nu_max(sim.scene.phases)
         self.form = FORMS[self.resolved_form(sim.scene)]
