@@ -29,6 +29,8 @@ bodies:
   - {name: wall, shape: box, role: wall, lo: [-0.0002, -1.25e-5], hi: [0.0002, 0.0], temperature: 323.15}
   - {name: lid, shape: box, role: wall, lo: [-0.0002, 0.0001], hi: [0.0002, 0.0001125]}
 physics:
+  # artificial viscosity: momentum.alpha auto gives 0.0103 here (the liquid's cell Reynolds number
+  # U h / nu is 351 without it); at alpha 0 the drop blew apart by 0.7 us (docs/impact.md, "The 50 m/s impacts")
   momentum: {interface_repulsion: 0.14}
   # integrated continuity in the gas too: the summation density of a fed gas (the static
   # drop's choice) next to a wall sent gas particles through the floor within 2.5 us here

@@ -29,6 +29,8 @@ bodies:
   - {name: wall, shape: box, role: wall, lo: [-0.0002, -1.25e-5], hi: [0.0002, 0.0], temperature: 523.15}
   - {name: lid, shape: box, role: wall, lo: [-0.0002, 0.0001], hi: [0.0002, 0.0001125]}
 physics:
+  # artificial viscosity: momentum.alpha auto gives 0.0103 here (the liquid's cell Reynolds number
+  # U h / nu is 351 without it); at alpha 0 the drop blew apart by 0.7 us (docs/impact.md, "The 50 m/s impacts")
   momentum: {interface_repulsion: 0.14}
   # the vapour film under the drop (sub-grid: about 1.6 um, half a spacing); the Leidenfrost
   # temperature is stated, not measured: 200 C, 100 K above iso-octane's boiling point (99 C), as
