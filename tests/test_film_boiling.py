@@ -169,7 +169,7 @@ def momentum_pressure_force(x, m, rho, p, phase, mobile, V_wall, rho_wall, idx, 
             continue
         args = (a, b, r[k], f[k], rij[k, 0], rij[k, 1], 0.0, 2, 1.3 * DX, u)
         if mobile[b]:
-            acc = hu_adams(*args, m, rho, p, phase, zero, np.ones(1), np.zeros(1, np.int64), 0.0, 0.0, 0.0)
+            acc = hu_adams(*args, m, rho, p, phase, zero, np.ones(1), np.zeros(1, np.int64), 0.0, 0.0, 0.0, False)
         else:
             acc = hu_adams_wall(*args, u, m, rho, p, phase, zero, np.ones(1), np.full(1, 690.0), g,
                                 V_wall, rho_wall, 0.0, 0.0, True)

@@ -114,6 +114,45 @@ def test_artificial_viscosity_follows_the_cell_reynolds_number(case_raw):
     assert "artificial viscosity: alpha 0.05" in format_plan(given)
 
 
+def test_tensile_instability_control_in_the_volume_form():
+    """A jittered liquid lattice (0.1 dx) under a uniform tension p = -1e7 Pa: the plain Hu & Adams
+    force pulls each particle by the zeroth-order error of the gradient times the tension (the
+    pull that clumps a liquid in tension); with `tension: tic` a particle below zero pressure feels
+    p~ - p_a, zero for a uniform field; under a uniform positive pressure the two forms agree."""
+    from conftest import pair_list
+    from sphkit.kernels import CUBIC_SPLINE, w_and_f
+    from sphkit_plugins.physics.momentum import hu_adams
+
+    dx = 3.125e-6
+    rng = np.random.default_rng(5)
+    g = dx * (np.arange(12) + 0.5)
+    x = np.array([(a, b) for a in g for b in g]) + rng.uniform(-0.1, 0.1, (144, 2)) * dx
+    phase = np.zeros(len(x), np.int64)
+    rho = np.full(len(x), 692.0)
+    m = rho * dx * dx
+    h = 1.3 * dx
+    offsets, idx, r = pair_list(x, 2.0 * h)
+    a_of = np.repeat(np.arange(len(x)), np.diff(offsets))
+    rij = x[a_of] - x[idx]
+    f = np.array([w_and_f(rr, CUBIC_SPLINE, 2, h)[1] for rr in r])
+    u = np.zeros_like(x)
+
+    def accelerations(pressure, tic):
+        p = np.full(len(x), pressure)
+        acc = np.zeros_like(x)
+        for k, (a, b) in enumerate(zip(a_of, idx)):
+            ax, ay, _ = hu_adams(a, b, r[k], f[k], rij[k, 0], rij[k, 1], 0.0, 2, h, u, m, rho, p, phase,
+                                 np.zeros(1), np.ones(1), np.zeros(1, np.int64), 0.0, 0.0, 0.0, tic)
+            acc[a] += (ax, ay)
+        return np.linalg.norm(acc, axis=1)
+
+    inner = np.all((x > 2.5 * h) & (x < 12 * dx - 2.5 * h), axis=1)
+    plain = accelerations(-1e7, False)
+    assert np.median(plain[inner]) > 1e7
+    assert np.max(accelerations(-1e7, True)[inner]) < 1e-9 * np.median(plain[inner])
+    assert np.allclose(accelerations(1e7, True), accelerations(1e7, False), rtol=1e-12)
+
+
 # the second case checks the check (without the repulsion the same test must fail): -m slow,
 # to keep the suite under five minutes on two cores
 @pytest.mark.parametrize("repulsion, holds", [(None, True),

@@ -75,6 +75,10 @@ class MomentumConfig(PluginConfig):
                               "the force conjugate to the continuity equation with its hoop term, "
                               "-sum_b V_b (r_a + r_b) p~ grad W / (rho_a r_a) + p_a / (rho_a r_a) e_r "
                               "(conserves axial momentum; measured in docs/axisymmetric.md, not the default)")
+    tension: Literal["plain", "tic"] = F(
+        "plain", description="multiphase forms: plain, p~ in every pair; tic, a particle below zero pressure feels "
+                             "p~ - p_a (Sun et al. 2018's tensile-instability control in the volume form: a uniform "
+                             "tension does not pull particles together; not momentum conserving where p < 0)")
     wall_pressure: Literal["own", "extrapolated"] = F(
         "own", description="hu_adams form next to walls: own, the particle's pressure carried hydrostatically "
                            "to the wall particle; extrapolated, the wall's Adami pressure (mixes the phases at a contact line)")
@@ -159,10 +163,12 @@ def wall_pair_pressure(a, b, rx, ry, rz, dim, rho, p, g, wall_own):
 
 
 @njit(inline="always")
-def interface_pair(a, b, ka, kb, r, rx, ry, rz, dim, h, u, rho, p, mu, c, alpha, eta2, p_int):
+def interface_pair(a, b, ka, kb, r, rx, ry, rz, dim, h, u, rho, p, mu, c, alpha, eta2, p_int, tic):
     """What the multiphase forms share: the inter-particle pressure p~ (pair_pressure),
     Monaghan's Pi_ab and the harmonic viscosity."""
     pab = pair_pressure(a, b, ka, kb, rho, p, p_int)
+    if tic and p[a] < 0.0:
+        pab -= p[a]
     udotr = dot_diff(u, a, b, rx, ry, rz, dim)
     pi_ab = artificial_viscosity(udotr, 1.0 / (r * r + eta2), alpha, h, 0.5 * (c[ka] + c[kb]),
                                  0.5 * (rho[a] + rho[b]))
@@ -172,7 +178,7 @@ def interface_pair(a, b, ka, kb, r, rx, ry, rz, dim, h, u, rho, p, mu, c, alpha,
 
 
 @njit(inline="always")
-def hu_adams(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, alpha, eta2, p_int):
+def hu_adams(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, alpha, eta2, p_int, tic):
     """No viscous term across an evaporating interface (one side a gas the liquid feeds,
     continuity's `fed`): the normal velocity jumps by the Stefan flow there, and taken as a
     velocity difference it dragged the liquid's surface particles out into the gas (static
@@ -185,7 +191,7 @@ def hu_adams(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, al
     va = m[a] / rho[a]
     vb = m[b] / rho[b]
     vv = va * va + vb * vb
-    pab, pi_ab, eta_ab = interface_pair(a, b, ka, kb, r, rx, ry, rz, dim, h, u, rho, p, mu, c, alpha, eta2, p_int)
+    pab, pi_ab, eta_ab = interface_pair(a, b, ka, kb, r, rx, ry, rz, dim, h, u, rho, p, mu, c, alpha, eta2, p_int, tic)
     fp = -(vv / m[a] * pab + m[b] * pi_ab) * f
     visc = vv / m[a] * eta_ab * f
     if fed[ka] != fed[kb]:  # no viscous coupling across an evaporating interface
@@ -194,7 +200,7 @@ def hu_adams(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, al
 
 
 @njit(inline="always")
-def volume_product(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, alpha, eta2, p_int):
+def volume_product(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, fed, alpha, eta2, p_int, tic):
     """Hu & Adams' multiphase form with the product of the volumes, 2 V_a V_b, in place of
     V_a^2 + V_b^2:
 
@@ -210,7 +216,7 @@ def volume_product(a, b, r, f, rx, ry, rz, dim, h, u, m, rho, p, phase, mu, c, f
     floor in the planar impact: 2 particles at 2.7 us; p~ does not.)"""
     ka, kb = phase[a], phase[b]
     vb = m[b] / rho[b]
-    pab, pi_ab, eta_ab = interface_pair(a, b, ka, kb, r, rx, ry, rz, dim, h, u, rho, p, mu, c, alpha, eta2, p_int)
+    pab, pi_ab, eta_ab = interface_pair(a, b, ka, kb, r, rx, ry, rz, dim, h, u, rho, p, mu, c, alpha, eta2, p_int, tic)
     vv = 2.0 * vb / rho[a]  # 2 V_a V_b / m_a
     fp = -(vv * pab + m[b] * pi_ab) * f
     visc = vv * eta_ab * f
@@ -459,7 +465,7 @@ class Momentum(Physics):
                       "volume_product": (volume_product, product_wall)}.get(form, (single_phase, single_phase_wall))
         common = ("alpha", "eta2", "mu")
         terms = [PairTerm("pressure_viscosity", "fluid-fluid", into=("rate:u",), pair=pair,
-                          args=common + (("p_int",) if multiphase else ("form",)))]
+                          args=common + (("p_int", "tic") if multiphase else ("form",)))]
         if scene.n_wall:
             terms.append(PairTerm("wall", "fluid-wall", into=("rate:u",), pair=wall,
                                   args=common + (("g", "wall_own") if multiphase else ("form",))))
@@ -478,7 +484,7 @@ class Momentum(Physics):
     def pair_args(self, sim):
         return {"alpha": self.alpha, "eta2": self.config.eta * sim.h ** 2, "form": self.form,
                 "mu": self.mu,
-                "p_int": self.p_interface, "g": sim.gravity,
+                "p_int": self.p_interface, "tic": self.config.tension == "tic", "g": sim.gravity,
                 "wall_own": self.config.wall_pressure == "own"}
 
     def diagnostics(self, sim):
