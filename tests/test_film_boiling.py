@@ -200,3 +200,20 @@ def test_the_void_under_a_carried_liquid_does_not_pull_it_to_the_wall():
             np.testing.assert_allclose(pull[acted] + dudt[acted, 1], 0.0, atol=1e-9 * np.abs(pull[bottom]).max())
     # at its lattice place the block's kernel is full: the support is a few per cent of the gap's
     assert abs(totals[0.0]) < 0.05 * totals[0.3]
+
+
+def test_the_void_support_leaves_a_particle_in_tension_alone_under_tension_control():
+    """With the momentum plugin's tension control (`tension: tic`) a particle below zero pressure
+    feels no uniform-pressure force, so there is no pull into the void to cancel: the support
+    adds nothing to it. Without the control it cancels the (then outward) push as before."""
+    from sphkit_plugins.physics.film_boiling import support_void
+    x, m, rho, p, phase, mobile, V_wall, rho_wall, offsets, idx, rij, f, a_of, h = void_scene(0.3)
+    p = np.full_like(p, -1.0e4)
+    reach = 2.0 * h - 0.5 * DX
+    added = {}
+    for control in (False, True):
+        dudt = np.zeros_like(x)
+        support_void(x, m, rho, p, phase, mobile, 0, np.full(1, 690.0), V_wall, rho_wall,
+                     offsets, idx, rij, f, 0.0, reach, dudt, control)
+        added[control] = np.abs(dudt[:, 1]).max()
+    assert added[False] > 0.0 and added[True] == 0.0

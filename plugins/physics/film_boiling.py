@@ -116,17 +116,20 @@ def film_forces(idx, x, m, T_wall_w, T_B, h_v, k_v, mu_v, rho_v, y_w, dx, delta_
 
 @njit(cache=True)
 def support_void(x, m, rho, p, phase, mobile, liquid, rho0, V_wall, rho_wall, offsets, nb, rij, f, y_w, reach,
-                 dudt):
+                 dudt, tension_control=False):
     """Liquid particles within `reach` of the wall: cancel the wall-normal part of the pull of
     their own pressure into the empty space below them, so that space acts as vapour at their
     pressure. The Hu & Adams force of a uniform pressure p_a on a is -(p_a/m_a) G_a with
     G_a = sum_b (V_a^2 + V_b^2) grad_a W_ab (walls with the volume the momentum plugin gives
     them); G_a = 0 in a full kernel, and points away from a void. Exact for the hu_adams form
-    (the test holds it against that form's pair functions), not for volume_product. Returns the
-    total force [N/m]."""
+    (the test holds it against that form's pair functions), not for volume_product. With the
+    momentum plugin's tension control a particle below zero pressure feels no uniform part, so
+    it gets no support. Returns the total force [N/m]."""
     total = 0.0
     for a in range(x.shape[0]):
         if mobile[a] != 1 or phase[a] != liquid or x[a, 1] - y_w >= reach:
+            continue
+        if tension_control and p[a] < 0.0:
             continue
         va = m[a] / rho[a]
         g = 0.0
@@ -188,6 +191,7 @@ class FilmBoiling(Physics):
     summary = "sub-grid vapour film under a liquid on a wall above its Leidenfrost temperature"
     Config = FilmBoilingConfig
     provides = ("film_carried", "film_collapsed", "film_heat_flow", "film_thinnest")
+    optional = ("tension_control",)
 
     @classmethod
     def needed(cls, scene, config):
@@ -259,7 +263,8 @@ class FilmBoiling(Physics):
             reach = 2.0 * sim.h - 0.5 * sim.dx  # the first wall layer (dx/2 below the surface) in the kernel
             self.support = support_void(P["x"], P["m"], P["rho"], P["p"], P["phase"], P["mobile"], self.liquid,
                                         sim.phases["rho0"], P["V_wall"], P["rho_wall"], nb.offsets, nb.idx,
-                                        nb.rij, nb.f, c.wall_y, reach, P.rate("u"))
+                                        nb.rij, nb.f, c.wall_y, reach, P.rate("u"),
+                                        bool(sim.shared.get("tension_control", False)))
             self.support_max = max(self.support_max, self.support)
         if c.vapour_to_gas:
             release_vapour(self.idx, mdot, nb.offsets, nb.idx, nb.w, P["phase"], self.gas_role, P["m"],

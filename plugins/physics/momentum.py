@@ -347,6 +347,9 @@ class Momentum(Physics):
     summary = "pressure gradient, artificial and laminar viscosity, gravity"
     Config = MomentumConfig
     requires = ("p_r", "c")
+    #: tension_control: whether a particle below zero pressure feels p~ - p_a (tension: tic), so
+    #: a uniform pressure exerts no force on it (the film's void support reads it)
+    provides = ("tension_control",)
     phase_properties = {"mu": PhaseProperty(0.0, "dynamic viscosity mu [Pa s]", ge=0.0)}
 
     @classmethod
@@ -391,6 +394,7 @@ class Momentum(Physics):
     def setup(self, sim):
         cs = dict(zip(sim.phases.names, sim.phases["c"]))
         self.alpha = self.artificial_viscosity(sim.scene, cs)[0]
+        sim.shared["tension_control"] = self.config.tension == "tic"
         self.mu = np.nan_to_num(sim.phases["mu"])
         self.nu_max = self._nu_max(sim.scene.phases)
         self.form = FORMS[self.resolved_form(sim.scene)]
