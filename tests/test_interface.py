@@ -100,17 +100,17 @@ def test_artificial_viscosity_follows_the_cell_reynolds_number(case_raw):
     liquid = scene.phases["liquid"]
     nu, c = liquid["mu"] / liquid["rho0"], 1000.0           # the case's liquid sound speed
     momentum = fast.physics_named("momentum")
-    alpha, why = momentum.artificial_viscosity(scene, {"liquid": c, "gas": 1.2e4})
+    alpha, why = momentum.resolved_alpha(scene, {"liquid": c, "gas": 1.2e4})
     assert 50.0 * scene.h / (nu + alpha * scene.h * c / 8.0) == pytest.approx(35.0, rel=1e-9)
     assert 0.005 < alpha < 0.02 and "liquid" in why
     assert 50.0 * scene.h / nu > 300.0                       # it is needed: Re_h with mu alone
 
     slow = case_from(case_raw("drop_impact/cold_2ms.yaml"))
-    alpha, why = slow.physics_named("momentum").artificial_viscosity(slow.scene, {"liquid": 40.0, "gas": 980.0})
+    alpha, why = slow.physics_named("momentum").resolved_alpha(slow.scene, {"liquid": 40.0, "gas": 980.0})
     assert alpha == 0.0 and "auto: 0" in why
 
     given = case_from(case_raw("drop_impact/cold_50ms.yaml", physics__momentum__alpha=0.05))
-    assert given.physics_named("momentum").artificial_viscosity(given.scene, {"liquid": c, "gas": 1.2e4})[0] == 0.05
+    assert given.physics_named("momentum").resolved_alpha(given.scene, {"liquid": c, "gas": 1.2e4})[0] == 0.05
     assert "artificial viscosity: alpha 0.05" in format_plan(given)
 
 

@@ -78,7 +78,8 @@ class MomentumConfig(PluginConfig):
     tension: Literal["plain", "tic"] = F(
         "plain", description="multiphase forms: plain, p~ in every pair; tic, a particle below zero pressure feels "
                              "p~ - p_a (Sun et al. 2018's tensile-instability control in the volume form: a uniform "
-                             "tension does not pull particles together; not momentum conserving where p < 0)")
+                             "tension does not pull particles together; not momentum conserving where p < 0; the "
+                             "single-phase forms have it as pressure_form: tic)")
     wall_pressure: Literal["own", "extrapolated"] = F(
         "own", description="hu_adams form next to walls: own, the particle's pressure carried hydrostatically "
                            "to the wall particle; extrapolated, the wall's Adami pressure (mixes the phases at a contact line)")
@@ -369,31 +370,27 @@ class Momentum(Physics):
         nu = self._nu_max(scene.phases)
         return 0.125 * scene.h ** 2 / nu if nu > 0 else None
 
-    def artificial_viscosity(self, scene, sound_speeds: dict[str, float]) -> tuple[float, str]:
+    def resolved_alpha(self, scene, sound_speeds: dict[str, float]) -> tuple[float, str]:
         """(alpha, why): the case's alpha, or the smallest that keeps every fluid's cell Reynolds
         number U h / (nu + alpha h c / (2 (d + 2))) at or below CELL_REYNOLDS_MAX, U the fastest
         initial speed (Monaghan's Pi_ab acts as a viscosity alpha h c / (2 (d + 2)))."""
         if self.config.alpha != "auto":
             return float(self.config.alpha), "set in the case"
         u, h, d = scene.max_speed, scene.h, scene.dim
-        need = {}
-        for name in scene.fluid_phases:
-            props = scene.phases[name]
-            nu = (props.get("mu") or 0.0) / props["rho0"]
-            c = sound_speeds[name]
-            need[name] = max(0.0, 2.0 * (d + 2) * (u * h / CELL_REYNOLDS_MAX - nu) / (h * c)) if c > 0 else 0.0
+        nu = {name: (scene.phases[name].get("mu") or 0.0) / scene.phases[name]["rho0"] for name in scene.fluid_phases}
+        need = {name: max(0.0, 2.0 * (d + 2) * (u * h / CELL_REYNOLDS_MAX - nu[name]) / (h * sound_speeds[name]))
+                if sound_speeds[name] > 0 else 0.0 for name in nu}
         if not need or max(need.values()) == 0.0:
             return 0.0, (f"auto: 0, every fluid's own viscosity keeps its cell Reynolds number U h / nu "
                          f"at or below {CELL_REYNOLDS_MAX:g} (U = {u:.3g} m/s)")
         name = max(need, key=need.get)
-        props = scene.phases[name]
-        re_h = u * h * props["rho0"] / (props.get("mu") or 0.0) if props.get("mu") else float("inf")
+        re_h = u * h / nu[name] if nu[name] > 0 else float("inf")
         return need[name], (f"auto: {need[name]:.3g}, so that {name}'s cell Reynolds number U h / nu_total is "
                             f"{CELL_REYNOLDS_MAX:g} (U = {u:.3g} m/s; {re_h:.3g} with its own viscosity)")
 
     def setup(self, sim):
         cs = dict(zip(sim.phases.names, sim.phases["c"]))
-        self.alpha = self.artificial_viscosity(sim.scene, cs)[0]
+        self.alpha = self.resolved_alpha(sim.scene, cs)[0]
         sim.shared["tension_control"] = self.config.tension == "tic"
         self.mu = np.nan_to_num(sim.phases["mu"])
         self.nu_max = self._nu_max(sim.scene.phases)
