@@ -9,7 +9,10 @@ value (no single particle decides it; a drop that merely changes shape keeps it)
 liquid's own saturated mass fraction (field Y_s of the phase change), rho_g the gas's mean
 density inside r_L, rho_l the liquid's reference density. The error is the largest relative
 deviation of (r_s/r_0)^2 from the law while the law is above `until`; `t_until_error` compares
-the time at which the drop reaches `until` with the law's.
+the time at which the drop reaches `until` with the law's. The same error against the law at the
+gas's reference density rho_0 (`r2_error_rho0`, with `gas_density_ratio` = mean rho_g/rho_0): the
+problem as posed, where a gas that a weakly compressible run leaves thinner than rho_0 counts
+against the result (a thinner gas carries less vapour for the same Y profile).
 
 Axisymmetric runs: a sphere, whose quasi-steady evaporation rate with the Stefan flow to the
 sphere r_L is 4 pi rho_g D B / (1/r_s - 1/r_L), B = ln((1 - Y_L)/(1 - Y_s)); with
@@ -111,15 +114,21 @@ class StaticDrop(Physics):
     def after_step(self, sim):
         self._sample(sim)
 
-    def _reference(self, sim):
-        t, s, Y_s, rho_g = np.array(self.samples).T
+    def _reference(self, sim, rho_g: float | None = None):
+        """(t, s, the law's s, K) with K from rho_g (default: the simulated mean gas density)."""
+        t, s, Y_s, rho_sim = np.array(self.samples).T
         rho_l = sim.scene.phases[self.config.liquid]["rho0"]
-        K = np.nanmean(rho_g) * self.D / rho_l * math.log((1.0 - self.config.Y_L) / (1.0 - Y_s.mean()))
+        rho_g = float(np.nanmean(rho_sim)) if rho_g is None else rho_g
+        K = rho_g * self.D / rho_l * math.log((1.0 - self.config.Y_L) / (1.0 - Y_s.mean()))
         if self.sphere:
             ref = law_s(2.0 * K * t / self.r0 ** 2, self.config.r_L / self.r0, sphere_lhs)
         else:
             ref = law_s(4.0 * K * t / self.r0 ** 2, self.config.r_L / self.r0)
         return t, s, ref, K
+
+    def _largest_error(self, s: np.ndarray, ref: np.ndarray) -> float:
+        sel = (ref >= self.config.until) & np.isfinite(s)
+        return float(np.max(np.abs(s[sel] - ref[sel]) / ref[sel])) if sel.any() else float("nan")
 
     def series_axes(self, sim):
         return SeriesAxes(units={"r2_sim": "-", "r2_law": "-"},
@@ -138,10 +147,18 @@ class StaticDrop(Physics):
         sel = (ref >= self.config.until) & np.isfinite(s)
         if not sel.any():
             raise ValueError("analysis.static_drop: no sample while the law is above `until` (run longer?)")
-        err = float(np.max(np.abs(s[sel] - ref[sel]) / ref[sel]))
+        err = self._largest_error(s, ref)
+        rho0 = sim.scene.phases[self.config.gas]["rho0"]
+        _, _, ref0, _ = self._reference(sim, rho0)
+        last0 = int(np.nonzero((ref0 >= self.config.until) & np.isfinite(s))[0].max(initial=0))
+        rho_ratio = float(np.nanmean(np.array(self.samples).T[3])) / rho0
         out = {
             "r2_error": {"value": float(s[sel][-1]), "reference": float(ref[sel][-1]), "error": err,
                          "tolerance": self.config.tolerance},
+            "r2_error_rho0": {"value": float(s[last0]), "reference": float(ref0[last0]),
+                              "error": self._largest_error(s, ref0), "tolerance": self.config.tolerance},
+            "gas_density_ratio": {"value": rho_ratio, "reference": 1.0, "error": abs(rho_ratio - 1.0),
+                                  "tolerance": None},
             "evaporation_constant_K": {"value": K, "reference": None, "error": None, "tolerance": None},
             "Y_s": {"value": float(np.mean(np.array(self.samples).T[2])), "reference": None, "error": None,
                     "tolerance": None},
