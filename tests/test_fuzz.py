@@ -150,3 +150,12 @@ def test_a_probe_phase_and_a_missing_output_are_rejected_at_check_time(tmp_path,
     assert rc == 2 and "analysis.drop_check.phase: 'nope' is not a phase" in err
     rc, err = check(tmp_path, monkeypatch, CASES / "stefan.yaml", ["physics.phase_change.enabled=false"])
     assert rc == 2 and "analysis.stefan_flux reads the particle field 'Y_s'" in err and "phase_change" in err
+
+
+def test_an_infinite_domain_corner_is_refused_by_name(tmp_path, monkeypatch):
+    """Found by the fuzz (December 21): domain.lo.1=-inf overflowed the lattice's index (a
+    traceback); the domain's corners must be finite numbers."""
+    for override in ("domain.lo.1=-inf", "domain.hi.0=nan"):
+        rc, err = check(tmp_path, monkeypatch, CASES / "drop_in_gas_rest.yaml", [override])
+        assert rc == 2 and override.split("=")[0] in err, err
+        assert_clean(rc, err, tmp_path)

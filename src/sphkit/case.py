@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 import yaml
-from pydantic import (BaseModel, ConfigDict, Field, PositiveFloat, PrivateAttr, ValidationError,
+from pydantic import (BaseModel, ConfigDict, Field, FiniteFloat, PositiveFloat, PrivateAttr, ValidationError,
                       create_model, field_validator, model_validator)
 
 from .materials import MaterialError, MaterialsSection, phase_properties_from, resolve_materials
@@ -32,8 +32,8 @@ class Strict(BaseModel):
 
 
 class Domain(Strict):
-    lo: list[float] = Field(description="lower corner of the fluid domain [m]")
-    hi: list[float] = Field(description="upper corner of the fluid domain [m]")
+    lo: list[FiniteFloat] = Field(description="lower corner of the fluid domain [m]")
+    hi: list[FiniteFloat] = Field(description="upper corner of the fluid domain [m]")
     periodic: list[bool] | None = Field(None, description="periodic axes; default none")
 
     @model_validator(mode="after")
