@@ -14,8 +14,8 @@
 # largest error 6.2 / 5.0 / 2.6 % before (r_s/r_0)^2 = 0.5, falling with resolution to 12 ms;
 # a gap of about 1.3 dx opens between the evaporating liquid and its gas (the bias), and the
 # drop still drifts off-centre late in the run (32-81 um by 17.5 ms). Those errors are against the
-# probe's law with the simulated gas's density (0.91 rho_0 at 6 per r_0); against the law at rho_0
-# (r2_error_rho0) the 6-per-r_0 run leaves 3 % at 5.5 ms (docs/evaporation_static_drop.md, section 6).
+# probe's law with the simulated gas's density (0.91-0.92 rho_0); against the law at rho_0
+# (r2_error_rho0) both leave 3 % at 5.5 ms, largest 13.9 / 13.2 % at 6 / 8 per r_0 (docs/evaporation_static_drop.md, section 6).
 # Other backends: --set materials.backend=coolprop (or cantera) --set parameters.Ys=0.8946
 name: static_drop
 description: n-heptane drop evaporating in nitrogen (2D, isothermal 360 K) against the quasi-steady law
