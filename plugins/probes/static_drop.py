@@ -126,9 +126,14 @@ class StaticDrop(Physics):
             ref = law_s(4.0 * K * t / self.r0 ** 2, self.config.r_L / self.r0)
         return t, s, ref, K
 
-    def _largest_error(self, s: np.ndarray, ref: np.ndarray) -> float:
+    def _comparison(self, s: np.ndarray, ref: np.ndarray) -> dict:
+        """s against the law ref while the law is above `until`: the last compared pair and the
+        largest relative error."""
         sel = (ref >= self.config.until) & np.isfinite(s)
-        return float(np.max(np.abs(s[sel] - ref[sel]) / ref[sel])) if sel.any() else float("nan")
+        if not sel.any():
+            raise ValueError("analysis.static_drop: no sample while the law is above `until` (run longer?)")
+        return {"value": float(s[sel][-1]), "reference": float(ref[sel][-1]),
+                "error": float(np.max(np.abs(s[sel] - ref[sel]) / ref[sel])), "tolerance": self.config.tolerance}
 
     def series_axes(self, sim):
         return SeriesAxes(units={"r2_sim": "-", "r2_law": "-"},
@@ -144,19 +149,12 @@ class StaticDrop(Physics):
     def diagnostics(self, sim):
         self._sim = sim
         t, s, ref, K = self._reference(sim)
-        sel = (ref >= self.config.until) & np.isfinite(s)
-        if not sel.any():
-            raise ValueError("analysis.static_drop: no sample while the law is above `until` (run longer?)")
-        err = self._largest_error(s, ref)
         rho0 = sim.scene.phases[self.config.gas]["rho0"]
-        _, _, ref0, _ = self._reference(sim, rho0)
-        last0 = int(np.nonzero((ref0 >= self.config.until) & np.isfinite(s))[0].max(initial=0))
-        rho_ratio = float(np.nanmean(np.array(self.samples).T[3])) / rho0
+        _, _, ref0, K0 = self._reference(sim, rho0)
+        rho_ratio = K / K0  # K is proportional to rho_g
         out = {
-            "r2_error": {"value": float(s[sel][-1]), "reference": float(ref[sel][-1]), "error": err,
-                         "tolerance": self.config.tolerance},
-            "r2_error_rho0": {"value": float(s[last0]), "reference": float(ref0[last0]),
-                              "error": self._largest_error(s, ref0), "tolerance": self.config.tolerance},
+            "r2_error": self._comparison(s, ref),
+            "r2_error_rho0": self._comparison(s, ref0),
             "gas_density_ratio": {"value": rho_ratio, "reference": 1.0, "error": abs(rho_ratio - 1.0),
                                   "tolerance": None},
             "evaporation_constant_K": {"value": K, "reference": None, "error": None, "tolerance": None},
