@@ -13,8 +13,10 @@ def test_isothermal_single_phase_allocates_no_heat_species_or_mass_transfer():
     assert active == {"continuity", "momentum", "walls"}
     sim = Simulation(plan)
     arrays = set(sim.particles.arrays) | set(sim.particles.rates)
-    # p from continuity; u_bc, V_wall and rho_wall are what the walls present to the fluid
-    assert arrays == {"x", "u", "m", "rho", "phase", "mobile", "id", "p", "u_bc", "V_wall", "rho_wall"}
+    # p from continuity; u_bc, V_wall and rho_wall are what the walls present to the fluid,
+    # wall_normal, wall_depth, wall_foot, wall_facing and wall_bounded their surface and the bound
+    assert arrays == {"x", "u", "m", "rho", "phase", "mobile", "id", "p", "u_bc", "V_wall", "rho_wall",
+                      "wall_normal", "wall_depth", "wall_foot", "wall_facing", "wall_bounded"}
     for name in ("T", "Y", "mdot", "m_dot", "Y_s"):
         assert name not in arrays
     # the body's temperature is noted, not allocated
@@ -52,12 +54,14 @@ def test_terms_and_hooks_run_in_stage_order():
         labels = [t for label, terms in plan.passes if label.startswith(hook) for t in terms]
         stages = [plan.physics_named(t.split(".")[0]).stage for t in labels]
         assert stages == sorted(stages, key=STAGES.index)
-    assert [label for label, _ in plan.passes] == ["prepare#1", "prepare#2", "rates#1",
-                                                   "after_step#1", "after_step#2", "after_step#3"]
-    # continuity and momentum, walls included, share one pass over the pairs
+    assert [label for label, _ in plan.passes] == ["prepare#1", "prepare#2", "rates#1", "after_step#1",
+                                                   "after_step#2", "after_step#3", "after_step#4"]
+    # continuity and momentum, walls included, share one pass over the pairs (with the
+    # walls' surface, which the bound reads after the step, before shifting)
     assert set(dict(plan.passes)["rates#1"]) == {
         "continuity.divergence", "continuity.delta_sph", "continuity.wall_divergence",
-        "momentum.pressure_viscosity", "momentum.wall", "momentum.gravity"}
+        "momentum.pressure_viscosity", "momentum.wall", "momentum.gravity", "walls.surface"}
+    assert dict(plan.passes)["after_step#1"] == ["walls.bound"]
     sim = Simulation(plan)
     for hook in ("sphkit_prepare", "sphkit_rates", "sphkit_after_step", "sphkit_dt_limit"):
         caller = getattr(sim.pm.hook, hook)
