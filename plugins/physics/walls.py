@@ -45,7 +45,7 @@ from numba import njit
 from pydantic import Field as F
 
 from sphkit.api import Field, PairTerm, Physics, PluginConfig, hookimpl
-from sphkit.kernels import SUPPORT_RADIUS, evaluate
+from sphkit.kernels import SUPPORT_RADIUS, w_and_f
 from sphkit.operators import component, dot_r
 
 #: |sum_w' V grad W| h below which a wall particle has no surface normal (the middle of a wall
@@ -153,45 +153,52 @@ def bound_to_surface(a, dim, x, u, wall_foot, wall_facing, wall_bounded, d_min):
     wall_bounded[a] = 1.0
 
 
-def surface_geometry(xw: np.ndarray, dx: float, h: float, kernel: str, lo: np.ndarray, hi: np.ndarray,
+@njit(cache=True)
+def _kernel_f(r: np.ndarray, kind: int, dim: int, h: float) -> np.ndarray:
+    """F = W'(r)/r for every distance in r (r > 0)."""
+    out = np.empty(r.size)
+    for k in range(r.size):
+        out[k] = w_and_f(r[k], kind, dim, h)[1]
+    return out
+
+
+def surface_geometry(xw: np.ndarray, dx: float, h: float, kernel: int, lo: np.ndarray, hi: np.ndarray,
                      periodic: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Outward unit normal and depth below the surface of each wall particle (at positions xw).
 
     n_w: -sum_w' grad W(x_w - x_w') normalised (away from the walls' mass), none (0) where
-    |n| h < NORMAL_MIN; d_w: the largest (x_w' - x_w).n_w over the wall particles w' within
-    half a spacing of the line through w along n_w, plus dx/2 (0 where there is no normal)."""
+    |sum V grad W| h < NORMAL_MIN; d_w: the largest (x_w' - x_w).n_w over the wall particles w'
+    within half a spacing of the line through w along n_w, plus dx/2 (0 where there is no normal)."""
     from scipy.spatial import cKDTree
 
     n, dim = xw.shape
     shifts = [np.zeros(dim)]
-    for a in range(dim):
-        if periodic[a]:
+    for axis in range(dim):
+        if periodic[axis]:
             step = np.zeros(dim)
-            step[a] = hi[a] - lo[a]
+            step[axis] = hi[axis] - lo[axis]
             shifts = [s + k * step for s in shifts for k in (-1.0, 0.0, 1.0)]
     images = np.concatenate([xw + s for s in shifts])
     owner = np.tile(np.arange(n), len(shifts))
-    reach = SUPPORT_RADIUS * h
-    pairs = cKDTree(images).query_ball_point(xw, reach)
+    near = cKDTree(images).sparse_distance_matrix(cKDTree(xw), SUPPORT_RADIUS * h, output_type="coo_matrix")
+    j, i = near.row, near.col  # image j is a neighbour of wall particle i
+    keep = owner[j] != i
+    i, j = i[keep], j[keep]
+    r_vec = xw[i] - images[j]
+    r = np.linalg.norm(r_vec, axis=1)
+    f = _kernel_f(r, kernel, dim, h)
+    grad = np.zeros((n, dim))
+    np.add.at(grad, i, -f[:, None] * r_vec)  # -sum grad_i W: away from the neighbours
+    mag = np.linalg.norm(grad, axis=1)
+    has = mag * dx ** dim * h >= NORMAL_MIN
     normal = np.zeros((n, dim))
-    depth = np.zeros(n)
-    for i, js in enumerate(pairs):
-        js = np.asarray([j for j in js if owner[j] != i], dtype=int)
-        if not js.size:
-            continue
-        r_vec = xw[i] - images[js]
-        r = np.linalg.norm(r_vec, axis=1)
-        _, dw = evaluate(r, kernel, dim, h)
-        g = -np.sum((dw / r)[:, None] * r_vec, axis=0)  # -sum grad_i W: away from the neighbours
-        mag = float(np.linalg.norm(g))
-        if mag * dx ** dim * h < NORMAL_MIN:  # |sum V grad W| h
-            continue
-        nrm = g / mag
-        along = -(r_vec @ nrm)  # (x_w' - x_w).n_w
-        lateral = np.linalg.norm(-r_vec - along[:, None] * nrm, axis=1)
-        above = along[lateral < 0.5 * dx]
-        normal[i] = nrm
-        depth[i] = max(0.0, float(above.max()) if above.size else 0.0) + 0.5 * dx
+    normal[has] = grad[has] / mag[has, None]
+    along = -np.einsum("kd,kd->k", r_vec, normal[i])  # (x_w' - x_w).n_w
+    lateral = np.linalg.norm(-r_vec - along[:, None] * normal[i], axis=1)
+    top = np.zeros(n)  # w itself is the outermost where no neighbour lies above it
+    sel = lateral < 0.5 * dx
+    np.maximum.at(top, i[sel], along[sel])
+    depth = np.where(has, top + 0.5 * dx, 0.0)
     return normal, depth
 
 
@@ -232,7 +239,7 @@ class Walls(Physics):
         self.bounded_particles_max = 0
         if self.config.bound is not None:
             g = sim.nbrs.grid
-            normal, depth = surface_geometry(P["x"][wall], sim.dx, sim.h, sim.case.resolution.kernel,
+            normal, depth = surface_geometry(P["x"][wall], sim.dx, sim.h, sim.kernel,
                                              g.lo[:sim.dim], g.hi[:sim.dim], g.periodic[:sim.dim])
             P["wall_normal"][wall] = normal
             P["wall_depth"][wall] = depth
