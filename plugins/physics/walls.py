@@ -215,6 +215,13 @@ class Walls(Physics):
             return True, f"the scene has {scene.n_wall} wall particles"
         return False, "no wall bodies"
 
+    def plan_notes(self, scene):
+        if self.config.bound is None:
+            return ["bound: off (fluid particles may come as near the wall as the pressure terms let them)"]
+        return [f"bound: within {self.config.bound:g} dx of a wall's surface a fluid particle loses its velocity toward "
+                "the wall after each step (the pressure terms have no barrier that grows near a wall: the edge of a "
+                "spreading film sank into the floor; docs/impact.md, 'The wall bound'); the count is walls_bounded"]
+
     def fields(self, scene):
         bound = [Field("wall_normal", components="dim", doc="outward unit normal of a wall particle's surface (0 on fluid)"),
                  Field("wall_depth", doc="depth of a wall particle below its surface [m] (0: no surface)"),
