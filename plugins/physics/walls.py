@@ -31,12 +31,11 @@ carries it. The plane is the one of the step's last evaluation: a particle moves
 fraction of dx in one step.
 Why: the pressure terms give no barrier that grows as a particle nears the wall: with
 a's own pressure on the wall side the push is p_a whatever the distance, and a lone particle of
-a thin film sees wall and gas volumes alike, so its density does not rise either. Measured on
-the cold 2 m/s impact (iso-octane, 16 per D, before the bound): the one-particle edge of the
-spreading film, 1.4 % below the gas's pressure, sank from 0.4 dx to -0.1 dx over 3 us and 10-16
-liquid particles ended inside the floor (docs/impact.md). The bound is the kinematic counterpart
-of SPHinXsys's distance-from-wall correction (a quarter spacing there too), without its move of the
-particle back (see bound_to_surface for what that did here).
+a thin film sees wall and gas volumes alike, so its density does not rise either (the cold
+2 m/s impact without the bound: the one-particle edge of the spreading film sank into the floor,
+10-16 liquid particles per run at 16 per D; docs/impact.md, 'The wall bound'). The quarter
+spacing is SPHinXsys's (its distance-from-wall correction), which also moves the particle back;
+this bound does not (see bound_to_surface).
 """
 from __future__ import annotations
 
@@ -133,11 +132,10 @@ def store_surface(a, acc, dim, x, wall_foot, wall_facing):
 @njit(inline="always")
 def bound_to_surface(a, dim, x, u, wall_foot, wall_facing, wall_bounded, d_min):
     """After the step: a particle nearer than d_min to its surface loses its velocity toward
-    the wall (the wall at rest). Its position is left alone: moved back, it would keep the
-    density that continuity gave it for the approach, and a particle held against the wall
-    each step ratchets up its density (measured: a gas particle trapped under the cold 2 m/s
-    drop, put back to 0.25 dx every step, went to +9 % in 2 us and was shot out at 63 m/s,
-    blowing the run apart at 12 us)."""
+    the wall (walls do not move along their normal). Its position is left alone: moved back, a
+    particle held against the wall keeps the density continuity gave it for each approach and
+    ratchets it up (a gas particle trapped under the cold 2 m/s drop: +9 % in 2 us, then a
+    blow-up; docs/impact.md)."""
     wall_bounded[a] = 0.0
     s = 0.0
     un = 0.0
