@@ -96,3 +96,21 @@ def test_in_a_corner_the_nearer_face_decides():
     sim.after_step()
     tan_2deg = 0.035
     assert abs(P["u"][near, 1]) < tan_2deg and abs(P["u"][near, 0] + 1.0) < tan_2deg
+
+
+@pytest.mark.slow  # two impacts at 12 per D to 30 us: about three minutes each
+@pytest.mark.parametrize("bound", [0.25, None])
+def test_the_cold_impacts_film_edge_stays_out_of_the_floor(tmp_path, bound):
+    """The cold 2 m/s impact at 12 per D to 30 us (0.8 D/U): with the bound no fluid particle
+    comes within 0.5 dx of a wall particle; without it (the check of the check) the film's
+    edge sinks in (measured: the first at 17.9 us, two by 30 us)."""
+    from conftest import run_case_file
+    import json
+
+    run_case_file("drop_impact/cold_2ms.yaml", tmp_path, "resolution.dx=4.1667e-6", "time.t_end=3e-5",
+                  "output.snapshots=2", f"physics.walls.bound={'null' if bound is None else bound}")
+    guards = json.loads((tmp_path / "summary.json").read_text())["guards"]
+    if bound is None:
+        assert guards["fluid_in_walls_max"] >= 1
+    else:
+        assert guards["fluid_in_walls_max"] == 0 and guards["fluid_outside_domain_max"] == 0
