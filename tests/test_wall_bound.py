@@ -1,12 +1,14 @@
 """The walls' surface and the bound that keeps fluid particles off it (plugins/physics/walls.py)."""
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
 from sphkit.simulation import Simulation
 
-from conftest import case_from, still_water
+from conftest import case_from, run_case_file, still_water
 
 
 def started(**walls) -> Simulation:
@@ -104,9 +106,6 @@ def test_the_cold_impacts_film_edge_stays_out_of_the_floor(tmp_path, bound):
     """The cold 2 m/s impact at 12 per D to 30 us (0.8 D/U): with the bound no fluid particle
     comes within 0.5 dx of a wall particle; without it (the check of the check) the film's
     edge sinks in (measured: the first at 17.9 us, two by 30 us)."""
-    from conftest import run_case_file
-    import json
-
     run_case_file("drop_impact/cold_2ms.yaml", tmp_path, "resolution.dx=4.1667e-6", "time.t_end=3e-5",
                   "output.snapshots=2", f"physics.walls.bound={'null' if bound is None else bound}")
     guards = json.loads((tmp_path / "summary.json").read_text())["guards"]

@@ -98,11 +98,7 @@ def surface_distance(a, b, w, rx, ry, rz, dim, wall_normal, wall_depth, sharpnes
     way), weighted by W exp(-sharpness s): a soft minimum, so that in a corner the nearest face
     decides (a face one dx farther weighs e^-20 as much); on one flat face every s is the same
     and the mean is exact."""
-    s = rx * wall_normal[b, 0]
-    if dim > 1:
-        s += ry * wall_normal[b, 1]
-    if dim > 2:
-        s += rz * wall_normal[b, 2]
+    s = dot_r(wall_normal[b], rx, ry, rz, dim)
     if s <= 0.0 or wall_depth[b] <= 0.0:
         return 0.0, 0.0, 0.0, 0.0, 0.0
     s -= wall_depth[b]
