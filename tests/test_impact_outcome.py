@@ -149,6 +149,37 @@ def test_evaporated_fraction_from_the_mass_lost():
     assert s.evaporated == pytest.approx(0.2)
 
 
+def test_compression_is_the_main_piece_s_not_a_detached_particle_s():
+    """The main piece compressed 3 % (one particle 6 %) with a lone detached particle 20 %
+    under: the sample reads p99 within the body's 3-6 % and max 6 %; the detached particle
+    (what decided the all-liquid p99 of the hot 50 m/s run) does not enter. A wrong input, the
+    lone particle joined to the body, must then read 20 %."""
+    from sphkit_plugins.probes.impact_outcome import compression
+    body = cap()
+    lone = np.array([[0.0, 0.5 * D]])
+    x = np.vstack([body, lone])
+    m = np.ones(len(x))
+    rho = np.full(len(x), 1030.0)
+    rho[0] = 1060.0
+    rho[-1] = 800.0
+    p = np.full(len(x), 1.0e5)
+
+    def sample(points):
+        offsets, idx, r = pair_list(points, 2.6 * DX)
+        parts = pieces(offsets, idx, r, np.ones(len(points), bool), m, CFG.link * DX)
+        return measure(0.0, points, np.zeros_like(points), m, parts, m.sum(), CFG, DX, D, U,
+                       rho=rho, p=p, rho0=1000.0)
+
+    s = sample(x)
+    assert 0.03 <= s.rho_p99 <= 0.06 and s.rho_max == pytest.approx(0.06), s
+    assert s.below_zero == 0.0
+    worst = compression([s, sample(x)])
+    assert worst["liquid_rho_max"]["value"] == pytest.approx(0.06)
+    joined = x.copy()
+    joined[-1] = body[-1] + [DX, 0.0]  # next to the body's last particle
+    assert sample(joined).rho_max == pytest.approx(0.2)
+
+
 @pytest.mark.slow
 def test_impact_scene_keeps_its_liquid_out_of_tension(tmp_path):
     """The 2 m/s cold impact (8 per D, to 1.5 D/U) with the shipped acoustic setting (c_l = 20 U,

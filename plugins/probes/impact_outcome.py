@@ -19,6 +19,12 @@ Every `every` steps the probe records, for the main piece (the heaviest) and the
                        (nan without heat conduction from a wall)
     film_thinnest      the film model's thinnest vapour film now, / dx (nan: no film model or
                        no liquid on a film)
+    rho_p99, rho_max   the main piece's 99th percentile and largest |rho/rho_0 - 1| (rho_0 the
+                       liquid's median density at the start); below_zero: its share of particles
+                       below zero absolute pressure. Sampled every `every` steps, these catch the
+                       impact's compression, which lasts about D/c_l (0.05 us at 50 m/s), where
+                       20 snapshots a run do not; a detached particle's density is not the
+                       liquid's compression and is left out
 
     domain_margin      the liquid's closest approach to the domain's top and sides, / D (reported)
 
@@ -95,14 +101,19 @@ class ImpactState:
     film_contact: int = -1  # liquid particles whose vapour film collapsed (-1: no film model)
     wall_heat: float = float("nan")
     film_thinnest: float = float("nan")
+    rho_p99: float = float("nan")
+    rho_max: float = float("nan")
+    below_zero: float = float("nan")
 
 
 def measure(t: float, x: np.ndarray, u: np.ndarray, m: np.ndarray, parts: Pieces, m0: float,
             c: ImpactOutcomeConfig, dx: float, D: float, U: float, film_contact: int = -1,
-            wall_heat: float = float("nan"), film_thinnest: float = float("nan")) -> ImpactState:
+            wall_heat: float = float("nan"), film_thinnest: float = float("nan"),
+            rho: np.ndarray | None = None, p: np.ndarray | None = None, rho0: float = float("nan")) -> ImpactState:
     """The sample at time t of the liquid split into `parts` (x, u, m of the whole store);
     film_contact: what a film model says touches the wall (-1: none runs); wall_heat [W/m] and
-    film_thinnest [m] as the heat and film plugins report them (nan: not running)."""
+    film_thinnest [m] as the heat and film plugins report them (nan: not running); rho and p
+    (whole store) with the liquid's starting density rho0 give the main piece's compression."""
     total = parts.total
     main = parts.main()
     sizes = np.array([p.size for p in parts.members[1:]], dtype=np.int64)
@@ -113,6 +124,8 @@ def measure(t: float, x: np.ndarray, u: np.ndarray, m: np.ndarray, parts: Pieces
     touching = main[height < c.contact_distance * dx]
     wetted = (float(np.ptp(x[touching, 0])) + dx) / D if touching.size else 0.0
     mm = m[main]
+    nan = float("nan")
+    dev = np.abs(rho[main] / rho0 - 1.0) if rho is not None and main.size else None
     return ImpactState(
         t=t, main_fraction=float(mm.sum() / total) if total else 0.0,
         fragments=int(frag.sum()), fragment_fraction=float(rest[frag].sum() / total) if total else 0.0,
@@ -121,7 +134,10 @@ def measure(t: float, x: np.ndarray, u: np.ndarray, m: np.ndarray, parts: Pieces
         gap=float(low.mean() - 0.5 * dx) / dx if low.size else float("nan"),
         com_velocity=float(np.dot(u[main, 1], mm) / mm.sum()) / U if main.size else 0.0,
         evaporated=float(1.0 - total / m0) if m0 else 0.0, film_contact=film_contact,
-        wall_heat=wall_heat, film_thinnest=film_thinnest / dx)
+        wall_heat=wall_heat, film_thinnest=film_thinnest / dx,
+        rho_p99=float(np.percentile(dev, 99)) if dev is not None else nan,
+        rho_max=float(dev.max()) if dev is not None else nan,
+        below_zero=float(np.mean(p[main] < 0.0)) if dev is not None else nan)
 
 
 def fall_stopped(v: np.ndarray, gaps: np.ndarray, stop_gap: float) -> np.ndarray:
@@ -158,6 +174,20 @@ def classify(history: list[ImpactState], c: ImpactOutcomeConfig) -> tuple[str, d
     return "deposition", numbers
 
 
+def compression(history: list[ImpactState]) -> dict:
+    """The main piece's worst compression over the samples: liquid_rho_p99 (and the time of that
+    sample, liquid_t_rho_p99 [s]), liquid_rho_max, liquid_below_zero (reported, no reference)."""
+    p99 = np.array([s.rho_p99 for s in history])
+    if np.all(np.isnan(p99)):
+        return {}
+    worst = int(np.nanargmax(p99))
+    values = {"liquid_rho_p99": float(p99[worst]), "liquid_t_rho_p99": history[worst].t,
+              "liquid_rho_max": float(np.nanmax([s.rho_max for s in history])),
+              "liquid_below_zero": float(np.nanmax([s.below_zero for s in history]))}
+    nan = float("nan")
+    return {k: {"value": v, "reference": None, "error": nan, "tolerance": nan} for k, v in values.items()}
+
+
 class ImpactOutcome(Physics):
     name = "impact_outcome"
     stage = "analysis"
@@ -173,6 +203,7 @@ class ImpactOutcome(Physics):
         self.D, self.U = drop_scale(sim.case, c.phase)
         P = sim.particles
         self.m0 = float(P["m"][self.liquid(sim)].sum())
+        self.rho0 = float(np.median(P["rho"][self.liquid(sim)]))
         self.history: list[ImpactState] = []
         self.margins: list[float] = []
         self.calls = 0
@@ -192,7 +223,7 @@ class ImpactOutcome(Physics):
             heat = shared.get("wall_heat_flow", float("nan")) + shared.get("film_heat_flow", 0.0)
             self.history.append(measure(sim.t, P["x"], P["u"], P["m"], parts, self.m0, c, sim.dx,
                                         self.D, self.U, film, heat,
-                                        shared.get("film_thinnest", float("nan"))))
+                                        shared.get("film_thinnest", float("nan")), P["rho"], P["p"], self.rho0))
             self.margins.append(self.domain_margin(sim, P["x"][liquid]))
 
     def domain_margin(self, sim, x: np.ndarray) -> float:
@@ -219,6 +250,7 @@ class ImpactOutcome(Physics):
         numbers["domain_margin"] = min(self.margins)
         for key, value in numbers.items():
             out[f"outcome_{key}"] = {"value": value, "reference": None, "error": nan, "tolerance": nan}
+        out.update(compression(self.history))
         return out
 
     def series_axes(self, sim):
@@ -227,13 +259,15 @@ class ImpactOutcome(Physics):
             "main_fraction": fraction, "fragment_fraction": fraction, "stray_fraction": fraction,
             "evaporated": fraction, "fragments": "pieces", "contact": count, "film_contact": count,
             "wetted_width": "D", "gap": "dx", "film_thinnest": "dx", "com_velocity": "U",
-            "wall_heat": "W/m" if sim.dim == 2 else "W"},
+            "wall_heat": "W/m" if sim.dim == 2 else "W", "rho_p99": "|ρ/ρ₀−1|", "rho_max": "|ρ/ρ₀−1|",
+            "below_zero": fraction},
             labels={"main_fraction": "main piece", "fragment_fraction": "fragments",
                     "stray_fraction": "strays", "evaporated": "evaporated", "contact": "touching the wall",
                     "film_contact": "film collapsed", "gap": "gap under the main piece",
                     "film_thinnest": "thinnest vapour film", "wetted_width": "wetted width",
                     "com_velocity": "normal velocity", "wall_heat": "wall heat flow",
-                    "fragments": "fragments"})
+                    "fragments": "fragments", "rho_p99": "main piece, p99",
+                    "rho_max": "main piece, max", "below_zero": "below zero pressure"})
 
     def series(self):
         rows = [asdict(s) for s in self.history]

@@ -130,14 +130,20 @@ class Run:
             s = g[name]
             return {"time": float(s.attrs["time"]), "step": int(s.attrs["step"]), **{k: s[k][()] for k in s}}
 
-    def compression(self, phase: str) -> dict[str, float]:
-        """How far one phase's mobile particles strayed over the snapshots: `rho_p99`, the 99th
-        percentile of |rho/rho_0 - 1| at the worst snapshot (rho_0 the phase's median density in
-        the first snapshot that has it: its start at p0, not the reference density), `rho_max`,
-        the single worst particle, and `below_zero`, the largest share below zero absolute pressure."""
+    def compression(self, phase: str, link: float = 1.5) -> dict[str, float]:
+        """How far one phase's body strayed over the snapshots. The body is the phase's main piece
+        (its mobile particles joined by pairs closer than `link` dx, as the impact classifier
+        splits them): a detached particle's density says nothing about the liquid's compression,
+        and at 16 per D the 99th percentile of all the liquid is decided by its two worst
+        particles. Returned: `rho_p99`, the body's 99th percentile of |rho/rho_0 - 1| at the worst
+        snapshot (rho_0 the phase's median density in the first snapshot that has it: its start
+        at p0, not the reference density), `rho_max`, its single worst particle, `below_zero`,
+        its largest share below zero absolute pressure, and `detached_rho_max`, the worst
+        particle outside it (nan when nothing ever detached)."""
         k = self.phase_names.index(phase)
+        dx = float(self.summary["dx"])
         rho0 = None
-        out = {"rho_p99": 0.0, "rho_max": 0.0, "below_zero": 0.0}
+        out = {"rho_p99": 0.0, "rho_max": 0.0, "below_zero": 0.0, "detached_rho_max": float("nan")}
         for i in range(len(self.snapshots)):
             s = self.snapshot(i)
             sel = (s["phase"] == k) & (s["mobile"] == 1)
@@ -145,11 +151,26 @@ class Run:
                 continue
             if rho0 is None:
                 rho0 = float(np.median(s["rho"][sel]))
+            body = main_piece(s["x"][sel], link * dx)
             dev = np.abs(s["rho"][sel] / rho0 - 1.0)
-            out["rho_p99"] = max(out["rho_p99"], float(np.percentile(dev, 99)))
-            out["rho_max"] = max(out["rho_max"], float(dev.max()))
-            out["below_zero"] = max(out["below_zero"], float(np.mean(s["p"][sel] < 0.0)))
+            out["rho_p99"] = max(out["rho_p99"], float(np.percentile(dev[body], 99)))
+            out["rho_max"] = max(out["rho_max"], float(dev[body].max()))
+            out["below_zero"] = max(out["below_zero"], float(np.mean(s["p"][sel][body] < 0.0)))
+            if not body.all():
+                out["detached_rho_max"] = np.nanmax([out["detached_rho_max"], float(dev[~body].max())])
         return out
+
+
+def main_piece(x: np.ndarray, link: float) -> np.ndarray:
+    """Mask of the largest connected set of points (chains of pairs closer than `link`)."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+    pairs = cKDTree(x).query_pairs(link, output_type="ndarray")
+    n = len(x)
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+    _, label = connected_components(graph, directed=False)
+    return label == np.argmax(np.bincount(label))
 
 
 def open_run(path: str | Path) -> Run:
