@@ -55,13 +55,14 @@ def test_terms_and_hooks_run_in_stage_order():
         stages = [plan.physics_named(t.split(".")[0]).stage for t in labels]
         assert stages == sorted(stages, key=STAGES.index)
     assert [label for label, _ in plan.passes] == ["prepare#1", "prepare#2", "rates#1", "after_step#1",
-                                                   "after_step#2", "after_step#3", "after_step#4"]
+                                                   "after_step#2", "after_step#3"]
     # continuity and momentum, walls included, share one pass over the pairs (with the
     # walls' surface, which the bound reads after the step, before shifting)
     assert set(dict(plan.passes)["rates#1"]) == {
         "continuity.divergence", "continuity.delta_sph", "continuity.wall_divergence",
         "momentum.pressure_viscosity", "momentum.wall", "momentum.gravity", "walls.surface"}
-    assert dict(plan.passes)["after_step#1"] == ["walls.bound"]
+    # the bound writes only velocities, so it shares a pass with the shift, which does not read them
+    assert dict(plan.passes)["after_step#1"] == ["walls.bound", "shifting.shift"]
     sim = Simulation(plan)
     for hook in ("sphkit_prepare", "sphkit_rates", "sphkit_after_step", "sphkit_dt_limit"):
         caller = getattr(sim.pm.hook, hook)

@@ -252,7 +252,7 @@ class Walls(Physics):
         if self.config.bound is not None:
             terms += [PairTerm("surface", "fluid-wall", pair=surface_distance, sums=5, finish=store_surface,
                                writes=("wall_foot", "wall_facing"), args=("sharpness",)),
-                      PairTerm("bound", "fluid", finish=bound_to_surface, writes=("x", "u", "wall_bounded"),
+                      PairTerm("bound", "fluid", finish=bound_to_surface, writes=("u", "wall_bounded"),
                                args=("d_min",), hook="after_step")]
         return terms
 
