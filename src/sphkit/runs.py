@@ -151,18 +151,19 @@ class Run:
                 continue
             if rho0 is None:
                 rho0 = float(np.median(s["rho"][sel]))
-            body = main_piece(s["x"][sel], link * dx)
+            body = main_piece(s["x"][sel], s["m"][sel], link * dx)
             dev = np.abs(s["rho"][sel] / rho0 - 1.0)
             out["rho_p99"] = max(out["rho_p99"], float(np.percentile(dev[body], 99)))
             out["rho_max"] = max(out["rho_max"], float(dev[body].max()))
             out["below_zero"] = max(out["below_zero"], float(np.mean(s["p"][sel][body] < 0.0)))
             if not body.all():
-                out["detached_rho_max"] = np.nanmax([out["detached_rho_max"], float(dev[~body].max())])
+                out["detached_rho_max"] = float(np.nanmax([out["detached_rho_max"], dev[~body].max()]))
         return out
 
 
-def main_piece(x: np.ndarray, link: float) -> np.ndarray:
-    """Mask of the largest connected set of points (chains of pairs closer than `link`)."""
+def main_piece(x: np.ndarray, m: np.ndarray, link: float) -> np.ndarray:
+    """Mask of the heaviest connected set of points (chains of pairs closer than `link`; not
+    across periodic edges), as the impact classifier's main piece."""
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
     from scipy.spatial import cKDTree
@@ -170,7 +171,7 @@ def main_piece(x: np.ndarray, link: float) -> np.ndarray:
     n = len(x)
     graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
     _, label = connected_components(graph, directed=False)
-    return label == np.argmax(np.bincount(label))
+    return label == np.argmax(np.bincount(label, weights=m))
 
 
 def open_run(path: str | Path) -> Run:
