@@ -202,8 +202,9 @@ class ImpactOutcome(Physics):
         self.k = self.phase_index(sim, c.phase)
         self.D, self.U = drop_scale(sim.case, c.phase)
         P = sim.particles
-        self.m0 = float(P["m"][self.liquid(sim)].sum())
-        self.rho0 = float(np.median(P["rho"][self.liquid(sim)]))
+        liquid = self.liquid(sim)
+        self.m0 = float(P["m"][liquid].sum())
+        self.rho0 = float(np.median(P["rho"][liquid]))
         self.history: list[ImpactState] = []
         self.margins: list[float] = []
         self.calls = 0
