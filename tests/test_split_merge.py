@@ -192,6 +192,10 @@ def test_evaporating_pair_turns_it_on(case_raw):
     plan = case_from(raw)
     assert "split_merge" in {p.name for p in plan.physics}
     assert "phase change moves mass (liquid evaporates into gas)" in format_plan(plan)
+    raw.setdefault("physics", {})["phase_change"] = {"enabled": False}   # nothing moves mass then
+    plan = case_from(raw)
+    assert "split_merge" not in {p.name for p in plan.physics}
+    assert "physics.phase_change.enabled: false" in format_plan(plan)
 
 
 def test_gamma_min_must_be_below_half_gamma_max():

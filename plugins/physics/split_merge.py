@@ -282,6 +282,8 @@ class SplitMerge(Physics):
         key = "physics.split_merge"
         if key in scene.sections:
             return True, f"requested in the case ({key})"
+        if "physics.phase_change" in scene.disabled:
+            return False, "particle masses do not change (physics.phase_change.enabled: false)"
         from sphkit_plugins.physics.phase_change import evaporation_roles
         liquid, gases, why = evaporation_roles(scene)  # the same rule as the phase change's
         if liquid is not None:

@@ -103,6 +103,7 @@ class Scene:
     initial: dict[str, np.ndarray]  # per-particle values that bodies set ("u", "T", ...)
     sections: set[str]  # "physics.<name>" / "analysis.<name>" present in the case
     t_end: float
+    disabled: set[str] = field(default_factory=set)  # those of them with enabled: false
     phase_extent: dict[str, np.ndarray] = field(default_factory=dict)  # bounding box size per fluid phase
     wall_temperatures: np.ndarray = field(default_factory=lambda: np.zeros(0))  # held wall T's [K]
     fall_height: float = 0.0  # along gravity: from the highest fluid to the lowest point of domain or walls [m]

@@ -248,6 +248,8 @@ def make_scene(case, layout: Layout) -> Scene:
     extent = _extent(layout.x[fluid], case.dx, axi) if fluid.any() else np.zeros(case.ndim)
     sections = {f"physics.{k}" for k, v in case.physics if v is not None}
     sections |= {f"analysis.{k}" for k, v in case.analysis if v is not None}
+    disabled = {f"{kind}.{k}" for kind in ("physics", "analysis") for k, v in getattr(case, kind)
+                if v is not None and v.enabled is False}
     periodic = tuple(case.domain.periodic or [False] * case.ndim)
     gravity = np.array(case.gravity or [0.0] * case.ndim, float)
     return Scene(
@@ -257,6 +259,7 @@ def make_scene(case, layout: Layout) -> Scene:
         n_fluid=int(fluid.sum()), n_wall=int((~fluid).sum()), periodic=periodic,
         gravity=gravity, fall_height=fall_height(layout, fluid, gravity, case.domain, case.dx),
         max_speed=speed, fluid_extent=extent, initial=layout.initial, sections=sections,
+        disabled=disabled,
         t_end=case.time.t_end, wall_temperatures=wall_temperatures(layout, fluid),
         axisymmetric=case.axisymmetric,
         phase_extent={names[k]: _extent(layout.x[fluid & (layout.phase == k)], case.dx, axi)
