@@ -10,8 +10,9 @@
 # law has none). Splitting and merging keep particle masses in bounds (on by default here).
 # 6 particles per r_0 (1296 particles, ~5 min on 2 cores); --set resolution.nx=48 for 8.
 # Status (docs/evaporation_static_drop.md, sections 4-5; the vapour's recoil on, the default):
-# within 3 % of the law to 10.5 / 12.2 / 17.5 ms at 6 / 8 / 10 per r_0 (nx 36 / 48 / 60),
-# largest error 6.2 / 5.0 / 2.6 % before (r_s/r_0)^2 = 0.5, falling with resolution to 12 ms;
+# within 3 % of the law to 10.5 / 12.2 / 17.5 / 17.3 ms (where the law reaches 0.5) at 6 / 8 / 10 / 12
+# per r_0 (nx 36 / 48 / 60 / 72), largest error 6.2 / 5.0 / 2.6 / 2.5 % before (r_s/r_0)^2 = 0.5,
+# falling with resolution to 12 ms (3.7 / 2.9 / 2.5 / 2.2 %; the finer runs' last ms bent by the drift);
 # a gap of about 1.3 dx opens between the evaporating liquid and its gas (the bias), and the
 # drop still drifts off-centre late in the run (32-81 um by 17.5 ms). Those errors are against the
 # probe's law with the simulated gas's density (0.91-0.92 rho_0); against the law at rho_0
