@@ -341,3 +341,140 @@ def test_zero_net_force_is_refused_in_axisymmetric_runs_at_check(case_raw):
     raw = case_raw("drop_at_rest_axisymmetric.yaml", physics__surface_tension__zero_net_force=True)
     with pytest.raises(Exception, match=r"physics\.surface_tension\.zero_net_force: not written for axisymmetric"):
         case_from(raw)
+
+
+def liquid_with_gas(gas_sites: list[tuple[int, int]], bubble_radius: float = 0.0, momentum_carry: int = 0,
+                    outer: str = "liquid", **surface_tension):
+    """A periodic water box 24 dx wide with gas particles at the given lattice sites (and a gas
+    bubble of bubble_radius [dx] at the centre), after one evaluation; returns (sim, dx). With
+    outer="gas" the box is air and the inclusions water.""" 
+    from sphkit.simulation import Simulation
+
+    dx = 1e-5
+    L = 12 * dx
+    box = {"lo": [-L, -L], "hi": [L, L]}
+    inner = "gas" if outer == "liquid" else "liquid"
+    bodies = [{"shape": "box", **box, "phase": outer}]
+    if bubble_radius:
+        bodies.append({"shape": "circle", "center": [0.0, 0.0], "radius": bubble_radius * dx, "phase": inner})
+    for i, j in gas_sites:
+        bodies.append({"shape": "circle", "center": [(i + 0.5) * dx, (j + 0.5) * dx], "radius": 0.4 * dx,
+                       "phase": inner})
+    raw = {"name": "enclosed_gas", "dimension": 2, "domain": {**box, "periodic": [True, True]},
+           "resolution": {"dx": dx, "h_over_dx": 1.3, "kernel": "cubic_spline"},
+           "materials": {"pair": "water/air"}, "phases": {"liquid": {}, "gas": {}},
+           "bodies": bodies, "physics": {"surface_tension": surface_tension,
+                                         "momentum": {"carry_inclusions": momentum_carry}},
+           "time": {"t_end": 1e-6}, "output": {"snapshots": 1, "pictures": 0}}
+    sim = Simulation(case_from(raw))
+    sim.setup()
+    sim.evaluate()
+    sim.evaluate()  # the inclusions found in one evaluation's walk take their colour in the next
+    return sim, dx
+
+
+def test_an_enclosed_gas_particle_or_pair_is_not_an_interface():
+    """A gas particle (or a pair) enclosed in the liquid is smaller than the kernel: the colour
+    gradient cannot resolve its interface, and with its own colour the liquid around it reads a
+    curvature of about 1/dx (measured |kappa| dx 0.85-1.6 here; the drop's own is 0.08 in the
+    24-per-D impact), whose unbalanced surface force shook such particles to 30-90 m/s and blew
+    the impact film apart (docs/impact.md, 'Gas enclosed in the film'). With `inclusion_size`
+    they take their neighbours' colour: no particle has a colour gradient. Wrong input:
+    inclusion_size 0 must show the curvature."""
+    for sites in ([(-6, -6)], [(4, 3), (5, 3)]):
+        sim, dx = liquid_with_gas(sites)
+        P = sim.particles
+        assert np.abs(P["st_grad"]).max() == 0.0 and np.abs(P["st_kappa"]).max() == 0.0
+        wrong, _ = liquid_with_gas(sites, inclusion_size=0)
+        kdx = np.abs(wrong.particles["st_kappa"]) * dx
+        assert kdx.max() > 0.5 and (kdx > 0.5).sum() >= 3
+
+
+def test_a_resolved_bubble_keeps_its_curvature_with_inclusions_on():
+    """A bubble of radius 4 dx (about 50 gas particles) is resolved: inclusion_size changes none of
+    its particles' colours, so its curvature is bit-for-bit that without it, and reads -1/R on the
+    liquid side within 30 % (the corrected divergence at 4 dx per R)."""
+    on, dx = liquid_with_gas([], bubble_radius=4.0)
+    off, _ = liquid_with_gas([], bubble_radius=4.0, inclusion_size=0)
+    assert np.array_equal(on.particles["st_kappa"], off.particles["st_kappa"])
+    P = on.particles
+    r = np.linalg.norm(P["x"], axis=1)
+    liquid_band = (P["st_kappa"] != 0) & (P["phase"] == 0)
+    R = (np.pi ** -0.5) * np.sqrt((P["phase"] == 1).sum()) * dx       # the bubble's own area
+    assert liquid_band.sum() >= 20
+    assert np.median(P["st_kappa"][liquid_band]) * R == pytest.approx(-1.0, rel=0.3)
+    assert r[liquid_band].min() > R - dx
+
+
+def test_an_enclosed_gas_particle_moves_with_its_liquid_and_momentum_is_kept():
+    """`momentum.carry_inclusions`: after the step a gas particle enclosed in the liquid (fewer
+    than N of its phase in its kernel, under half the density around it) takes the mass-weighted
+    kernel average of the liquid's velocity, and the momentum it gives up goes to that liquid,
+    so the total is conserved to round-off. A lone liquid particle in the gas (heavier than its
+    surroundings: a droplet keeps its own momentum) and the gas away from the liquid are left
+    alone. Wrong input: carry_inclusions 0 leaves the gas particle at its own velocity."""
+    from scipy.spatial import cKDTree
+
+    def stepped(carry: int):
+        sim, dx = liquid_with_gas([(-6, -6), (3, 4), (4, 4)], momentum_carry=carry)
+        P = sim.particles
+        rng = np.random.default_rng(3)
+        P["u"][:] = rng.normal(0.0, 0.1, P["u"].shape)
+        gas = np.nonzero(P["phase"] == 1)[0]
+        P["u"][gas] = [2.0, -1.0]
+        before = (P["m"][:, None] * P["u"]).sum(axis=0)
+        u0 = P["u"].copy()
+        sim.after_step()
+        return sim, dx, gas, u0, before
+
+    sim, dx, gas, u0, before = stepped(2)
+    P = sim.particles
+    after = (P["m"][:, None] * P["u"]).sum(axis=0)
+    scale = (P["m"][:, None] * np.abs(u0)).sum()
+    assert np.abs(after - before).max() < 1e-14 * scale
+    liquid = np.nonzero(P["phase"] == 0)[0]
+    tree = cKDTree(P["x"][liquid])
+    for g in gas:                                          # each is 0.1-0.5 m/s from its liquid's mean
+        near = liquid[tree.query_ball_point(P["x"][g], 2 * sim.h)]
+        assert np.linalg.norm(P["u"][g] - u0[near].mean(axis=0)) < 0.1
+        assert np.linalg.norm(P["u"][g] - [2.0, -1.0]) > 1.5
+    moved = np.linalg.norm(P["u"][liquid] - u0[liquid], axis=1) > 0
+    assert 10 < moved.sum() < 80                           # only the liquid around the inclusions
+    wrong, _, gas0, _, _ = stepped(0)
+    assert np.allclose(wrong.particles["u"][gas0], [2.0, -1.0])
+    droplet, _ = liquid_with_gas([(0, 0)], momentum_carry=2, outer="gas")
+    D = droplet.particles
+    D["u"][:] = 0.0
+    D["u"][D["phase"] == 0] = [2.0, -1.0]
+    droplet.after_step()
+    assert np.array_equal(D["u"][D["phase"] == 0], [[2.0, -1.0]]) and not D["u"][D["phase"] == 1].any()
+
+
+@pytest.mark.slow
+def test_gas_enclosed_in_a_sheared_film_stays_with_the_liquid(tmp_path):
+    """`cases/enclosed_gas.yaml`: four gas particles inside a film sheared at 2 m/s over a wall.
+    With the defaults the liquid's density stays within 1.5 % of rho_0 and the gas particles
+    under 10 m/s through the run (measured 688-697 kg/m^3 and 4 m/s at 10 us); with
+    carry_inclusions and inclusion_size off (the wrong input) they reach tens of m/s and the
+    liquid's density spreads by 6-12 % (measured 635-745 kg/m^3 and 67 m/s in one run, 5.8 % and
+    13 m/s at the end of another)."""
+    import sphkit
+
+    def worst(name: str, *sets: str):
+        """The largest liquid density deviation and enclosed-gas speed over the 10 snapshots."""
+        run_case_file("enclosed_gas.yaml", tmp_path / name, *sets)
+        run = sphkit.open_run(tmp_path / name)
+        dev = speed = 0.0
+        for k in range(len(run.snapshots)):
+            s = run.snapshot(k)
+            liquid = (s["phase"] == run.phase_names.index("liquid")) & (s["mobile"] == 1)
+            low_gas = ((s["phase"] == run.phase_names.index("gas")) & (s["mobile"] == 1)
+                       & (s["x"][:, 1] < 6 * 2.0833e-6))        # the enclosed ones, near the wall
+            dev = max(dev, np.abs(s["rho"][liquid] / 692.0 - 1.0).max())
+            speed = max(speed, np.linalg.norm(s["u"][low_gas], axis=1).max())
+        return dev, speed
+
+    dev, speed = worst("carried")
+    assert dev < 0.015 and speed < 10.0
+    dev, speed = worst("wrong", "physics.momentum.carry_inclusions=0", "physics.surface_tension.inclusion_size=0")
+    assert dev > 0.03 and speed > 10.0                    # twice the density bound, and faster

@@ -39,7 +39,7 @@ import numpy as np
 from numba import njit
 from pydantic import Field as F
 
-from sphkit.api import Field, PairTerm, PhaseProperty, Physics, PluginConfig, hookimpl
+from sphkit.api import Field, PairTerm, PhaseProperty, Physics, PluginConfig, hookimpl, w_and_f
 from sphkit.operators import component, dot_diff, dot_r
 
 FORMS = {"seed": 0, "monaghan": 1, "tic": 2, "hu_adams": 3, "volume_product": 4}
@@ -80,6 +80,13 @@ class MomentumConfig(PluginConfig):
                              "p~ - p_a (Sun et al. 2018's tensile-instability control in the volume form: a uniform "
                              "tension does not pull particles together; not momentum conserving where p < 0; the "
                              "single-phase forms have it as pressure_form: tic)")
+    carry_inclusions: int = F(
+        4, ge=0, le=8,
+        description="multiphase forms: after each step a particle with fewer than this many of its own phase in its "
+                    "kernel and under half the density of the fluid around it (a gas particle enclosed in the "
+                    "liquid) takes that fluid's velocity, its momentum handed to it; 0: off. Such a particle is an "
+                    "unresolved bubble: the pressure term gave it 5000 times the liquid's acceleration and it "
+                    "blew the 24-per-D impact film apart (docs/impact.md, 'Gas enclosed in the film')")
     wall_pressure: Literal["own", "extrapolated"] = F(
         "own", description="hu_adams form next to walls: own, the particle's pressure carried hydrostatically "
                            "to the wall particle; extrapolated, the wall's Adami pressure (mixes the phases at a contact line)")
@@ -329,6 +336,83 @@ def hoop_viscosity(a, acc, x, u, rho, phase, mu, rate_u):
     rate_u[a, 1] += nu * acc[1] / r
 
 
+@njit(inline="always")
+def own_phase_pair(a, b, phase):
+    """1 if b is of a's phase: the pair's part of a's own-phase count in its kernel support."""
+    return 1.0 if phase[b] == phase[a] else 0.0
+
+
+@njit(inline="always")
+def store_own_count(a, acc, carry_n):
+    """carry_n: how many particles of its own phase a particle has in its kernel support."""
+    carry_n[a] = acc[0]
+
+
+@njit(inline="always")
+def _kernel(x, a, b, length, periodic, kind, h):
+    """W_ab at the current positions (minimum image on periodic axes); the list's own geometry is
+    that of the last evaluation."""
+    s = 0.0
+    for d in range(x.shape[1]):
+        r = x[a, d] - x[b, d]
+        if periodic[d]:
+            r -= length[d] * np.round(r / length[d])
+        s += r * r
+    return w_and_f(np.sqrt(s), kind, x.shape[1], h)[0] if s < 4.0 * h * h else 0.0
+
+
+@njit(cache=True)
+def carry_inclusions(cands, offsets, idx, x, length, periodic, kind, h, m, rho, phase, mobile, u):
+    """Each candidate a (fewer than N of its phase in its kernel) under half the mass-weighted
+    density of the other-phase fluid around it takes that fluid's velocity
+    u~ = sum m_b W u_b / sum m_b W, and hands the momentum m_a (u_a - u~) to it in proportion to
+    m_b W_ab: the total is conserved to round-off. All targets are found before any velocity
+    changes, so the result does not depend on the order of the candidates. Returns the number
+    of particles carried."""
+    dim = u.shape[1]
+    target = np.zeros((cands.size, dim))
+    norm = np.zeros(cands.size)
+    for j in range(cands.size):
+        a = cands[j]
+        s = 0.0
+        sr = 0.0
+        for k in range(offsets[a], offsets[a + 1]):
+            b = idx[k]
+            if mobile[b] != 1 or phase[b] == phase[a]:
+                continue
+            wk = _kernel(x, a, b, length, periodic, kind, h)
+            if wk <= 0.0:
+                continue
+            mw = m[b] * wk
+            s += mw
+            sr += mw * rho[b]
+            for d in range(dim):
+                target[j, d] += mw * u[b, d]
+        if s > 0.0 and rho[a] < 0.5 * sr / s:
+            norm[j] = s
+            for d in range(dim):
+                target[j, d] /= s
+    carried = 0
+    for j in range(cands.size):
+        if norm[j] == 0.0:
+            continue
+        a = cands[j]
+        carried += 1
+        for k in range(offsets[a], offsets[a + 1]):
+            b = idx[k]
+            if mobile[b] != 1 or phase[b] == phase[a]:
+                continue
+            wk = _kernel(x, a, b, length, periodic, kind, h)
+            if wk <= 0.0:
+                continue
+            share = m[a] * wk / norm[j]  # m_a W_ab / sum m_c W: times (u_a - u~) is m_b du_b / m_b
+            for d in range(dim):
+                u[b, d] += share * (u[a, d] - target[j, d])
+        for d in range(dim):
+            u[a, d] = target[j, d]
+    return carried
+
+
 @njit(cache=True)
 def max_norm(v, mobile):
     n, dim = v.shape
@@ -360,8 +444,11 @@ class Momentum(Physics):
         return False, "no fluid in the scene"
 
     def fields(self, scene):
-        return [Field("u", components="dim", integrated=True, doc="velocity [m/s]"),
-                Field("p", doc="pressure [Pa]")]
+        out = [Field("u", components="dim", integrated=True, doc="velocity [m/s]"),
+               Field("p", doc="pressure [Pa]")]
+        if self.carries(scene):
+            out.append(Field("carry_n", doc="particles of its own phase in its kernel support (at the last evaluation)"))
+        return out
 
     def _nu_max(self, phases) -> float:
         return max((props.get("mu") or 0.0) / props["rho0"] for props in phases.values())
@@ -396,6 +483,8 @@ class Momentum(Physics):
         self.mu = np.nan_to_num(sim.phases["mu"])
         self.nu_max = self._nu_max(sim.scene.phases)
         self.form = FORMS[self.resolved_form(sim.scene)]
+        self.carrying = self.carries(sim.scene)
+        self.carried_max, self.carried_steps = 0, 0
         self.p_interface = (self.interface_pressure(sim.scene)[0]
                             if self.form in (FORMS["hu_adams"], FORMS["volume_product"]) else 0.0)
 
@@ -434,6 +523,11 @@ class Momentum(Physics):
                    f"{oh_h:.3g} < 1, capillary noise at the kernel scale is not damped; " + why)
         return eps * p_cap, f"{eps:g} x {why}"
 
+    def carries(self, scene) -> bool:
+        """Whether inclusions are carried: a multiphase form, two fluid phases, carry_inclusions > 0."""
+        return (self.resolved_form(scene) in ("hu_adams", "volume_product") and bool(self.config.carry_inclusions)
+                and len(scene.fluid_phases) > 1)
+
     def resolved_form(self, scene) -> str:
         form = self.config.pressure_form
         if form == "auto":
@@ -455,6 +549,11 @@ class Momentum(Physics):
                          "needs the sound speeds, so it is chosen at setup and written to summary.json as momentum_alpha)")
         else:
             notes.append(f"artificial viscosity: alpha {self.config.alpha:g} (set in the case)")
+        if self.carries(scene):
+            notes.append(f"inclusions carried: after each step a particle with fewer than {self.config.carry_inclusions} "
+                         "of its phase in its kernel and under half the density around it (gas enclosed in the liquid) "
+                         "takes the surrounding fluid's velocity, its momentum handed over (counts in summary.json: "
+                         "carried_inclusions_max, carried_inclusion_steps)")
         if form in ("hu_adams", "volume_product"):
             p_int, why = self.interface_pressure(scene)
             notes.append(f"interface repulsion {p_int:.4g} Pa = {why}" if p_int > 0 else f"interface repulsion {why}")
@@ -478,6 +577,9 @@ class Momentum(Physics):
             if scene.n_wall:
                 terms.append(PairTerm("ring_pressure_wall", "fluid-wall", pair=ring_pressure_wall,
                                       into=("rate:u",), args=("g", "wall_own")))
+        if self.carries(scene):  # fused into the pressure term's walk: no pass of its own
+            terms.append(PairTerm("own_phase_count", "fluid-fluid", pair=own_phase_pair, sums=1,
+                                  finish=store_own_count, writes=("carry_n",)))
         if scene.axisymmetric and any((p.get("mu") or 0.0) > 0 for p in scene.phases.values()):
             terms.append(PairTerm("hoop_viscosity", "fluid-fluid", pair=radial_velocity_gradient, sums=2,
                                   finish=hoop_viscosity, writes=("rate:u",), args=("mu",)))
@@ -489,9 +591,33 @@ class Momentum(Physics):
                 "p_int": self.p_interface, "tic": self.tension_control, "g": sim.gravity,
                 "wall_own": self.config.wall_pressure == "own"}
 
+    def after_step(self, sim):
+        """Carry the inclusions (see carry_inclusions; a serial pass over the few candidates and
+        their pairs, which the pair list holds at the end-of-step positions here)."""
+        if not self.carrying:
+            return
+        P = sim.particles
+        cands = np.nonzero((P["carry_n"] < self.config.carry_inclusions) & (P["mobile"] == 1))[0]
+        n = 0
+        if cands.size:
+            sim.nbrs.update(P["x"])  # the pairs at the end-of-step positions (a check when they are)
+            nb = sim.nbrs
+            g = nb.grid
+            n = carry_inclusions(cands, nb.offsets, nb.idx, P["x"], np.ascontiguousarray((g.hi - g.lo)[:sim.dim]),
+                                 np.ascontiguousarray(g.periodic[:sim.dim]), sim.kernel, sim.h, P["m"], P["rho"],
+                                 P["phase"], P["mobile"], P["u"])
+        self.carried_max = max(self.carried_max, n)
+        self.carried_steps += n
+
     def diagnostics(self, sim):
         nan = float("nan")
-        return {"momentum_alpha": {"value": self.alpha, "reference": nan, "error": nan, "tolerance": nan}}
+        out = {"momentum_alpha": {"value": self.alpha, "reference": nan, "error": nan, "tolerance": nan}}
+        if self.carrying:
+            out["carried_inclusions_max"] = {"value": float(self.carried_max), "reference": nan, "error": nan,
+                                             "tolerance": nan}
+            out["carried_inclusion_steps"] = {"value": float(self.carried_steps), "reference": nan, "error": nan,
+                                              "tolerance": nan}
+        return out
 
     def dt_limit(self, sim):
         P = sim.particles

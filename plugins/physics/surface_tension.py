@@ -64,6 +64,13 @@ class SurfaceTensionConfig(PluginConfig):
                                       "axis_blend h (0: plain -n_r/r)")
     hoop_curvature: bool = F(True, description="axisymmetric runs: the azimuthal curvature -n_r/r (false only "
                                                "to verify that the tests detect its absence)")
+    inclusion_size: int = F(
+        2, ge=0, le=8,
+        description="a particle with fewer than this many particles of its own phase within its kernel support "
+                    "(one of an inclusion of at most this many: a gas particle or pair enclosed in the liquid, a "
+                    "one- or two-particle droplet) takes its neighbours' mean colour; 0: off. The kernel does not "
+                    "resolve such an interface: with its own colour the liquid around an enclosed gas particle reads "
+                    "a curvature of about 1/dx (docs/impact.md, 'Gas enclosed in the film')")
     zero_net_force: bool | None = F(
         None, description="remove the net surface force, spread over the interface particles in proportion to "
                           "V |g| (the total over closed interfaces is zero in the continuum, not in the discrete "
@@ -71,9 +78,43 @@ class SurfaceTensionConfig(PluginConfig):
 
 
 @njit(inline="always")
-def _colour_sums(a, b, s, rx, ry, rz, rho, colour, phase, heavy):
+def own_phase_count(a, b, phase, colour):
+    """(1 if b is of a's phase, 1, c_b): the pair's part of a's own-phase count, neighbour count
+    and colour sum over its kernel support."""
+    return (1.0 if phase[b] == phase[a] else 0.0), 1.0, colour[phase[b]]
+
+
+@njit(inline="always")
+def inclusion_flag(a, acc, phase, colour, inclusion, st_inclusion, st_around):
+    """st_inclusion: 1 for a particle with fewer than `inclusion` particles of its own phase in its
+    kernel support (a gas particle enclosed in the liquid, a one-particle droplet), and
+    st_around the mean colour of its other-phase neighbours. Computed in the rates walk and used
+    at the next evaluation (no walk of its own)."""
+    st_inclusion[a] = 0
+    if acc[0] < inclusion and acc[1] > acc[0]:
+        st_inclusion[a] = 1
+        st_around[a] = (acc[2] - acc[0] * colour[phase[a]]) / (acc[1] - acc[0])
+
+
+@njit(inline="always")
+def resolved_colour(a, phase, colour, st_inclusion, st_around, st_colour):
+    """st_colour: the phase's colour, or for an inclusion its neighbours' mean: an inclusion
+    smaller than the kernel has no interface the colour gradient can resolve (its curvature reads
+    about 1/dx), and the surface force of a closed interface sums to zero, so it is left to the
+    pressure."""
+    st_colour[a] = st_around[a] if st_inclusion[a] else colour[phase[a]]
+
+
+@njit(inline="always")
+def phase_colour(a, phase, colour, st_colour):
+    """st_colour: the phase's colour (inclusion_size 0)."""
+    st_colour[a] = colour[phase[a]]
+
+
+@njit(inline="always")
+def _colour_sums(a, b, s, rx, ry, rz, rho, st_colour, heavy):
     """V_b (c_b - c_a) grad W and its heavy-phase weighted twin, for fluid b (s = V_b F_ab)."""
-    dc = colour[phase[b]] - colour[phase[a]]
+    dc = st_colour[b] - st_colour[a]
     if dc == 0.0:
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     wgt = 2.0 * rho[a] / (rho[a] + rho[b]) if heavy else 1.0
@@ -89,38 +130,38 @@ def _moment(s, rx, ry, rz):
 
 
 @njit(inline="always")
-def colour_gradient(a, b, f, rx, ry, rz, m, rho, colour, phase, heavy):
-    n0, n1, n2, g0, g1, g2 = _colour_sums(a, b, m[b] / rho[b] * f, rx, ry, rz, rho, colour, phase, heavy)
+def colour_gradient(a, b, f, rx, ry, rz, m, rho, st_colour, heavy):
+    n0, n1, n2, g0, g1, g2 = _colour_sums(a, b, m[b] / rho[b] * f, rx, ry, rz, rho, st_colour, heavy)
     return n0, n1, n2, g0, g1, g2, 0.0, 0.0, 0.0, 0.0
 
 
 @njit(inline="always")
-def colour_gradient_walls(a, b, f, rx, ry, rz, m, rho, colour, phase, mobile, heavy, rho0,
+def colour_gradient_walls(a, b, f, rx, ry, rz, m, rho, st_colour, phase, mobile, heavy, rho0,
                           V_wall, rho_wall):
     """As colour_gradient, plus sum V_w grad W toward the walls (the wall normal)."""
     if mobile[b]:
-        return colour_gradient(a, b, f, rx, ry, rz, m, rho, colour, phase, heavy)
+        return colour_gradient(a, b, f, rx, ry, rz, m, rho, st_colour, heavy)
     ka = phase[a]
     s = rho0[ka] * V_wall[b] / rho_wall[b, ka] * f
     return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, s * rx, s * ry, s * rz, 1.0
 
 
 @njit(inline="always")
-def colour_gradient_moments(a, b, w, f, rx, ry, rz, m, rho, colour, phase, heavy):
+def colour_gradient_moments(a, b, w, f, rx, ry, rz, m, rho, st_colour, heavy):
     """colour_gradient, then the kernel moment M and the smoothed colour's two sums (only where
     gradient_correction or curvature_at_interface asks for them: 8 more sums per pair)."""
     vb = m[b] / rho[b]
     m00, m01, m02, m11, m12, m22 = _moment(vb * f, rx, ry, rz)
-    return (colour_gradient(a, b, f, rx, ry, rz, m, rho, colour, phase, heavy)
-            + (m00, m01, m02, m11, m12, m22, vb * w * colour[phase[b]], vb * w))
+    return (colour_gradient(a, b, f, rx, ry, rz, m, rho, st_colour, heavy)
+            + (m00, m01, m02, m11, m12, m22, vb * w * st_colour[b], vb * w))
 
 
 @njit(inline="always")
-def colour_gradient_walls_moments(a, b, w, f, rx, ry, rz, m, rho, colour, phase, mobile, heavy, rho0,
+def colour_gradient_walls_moments(a, b, w, f, rx, ry, rz, m, rho, st_colour, phase, mobile, heavy, rho0,
                                   V_wall, rho_wall):
     """As colour_gradient_moments next to walls; the smoothed colour's sums are over the fluid only."""
     if mobile[b]:
-        return colour_gradient_moments(a, b, w, f, rx, ry, rz, m, rho, colour, phase, heavy)
+        return colour_gradient_moments(a, b, w, f, rx, ry, rz, m, rho, st_colour, heavy)
     ka = phase[a]
     s = rho0[ka] * V_wall[b] / rho_wall[b, ka] * f
     m00, m01, m02, m11, m12, m22 = _moment(s, rx, ry, rz)
@@ -163,7 +204,7 @@ def interface_normal(a, acc, dim, st_unit, st_grad, st_valid, thr, cos_t, sin_t,
 
 
 @njit(inline="always")
-def interface_normal_moments(a, acc, dim, m, rho, colour, phase, st_unit, st_grad, st_valid, st_depth, thr,
+def interface_normal_moments(a, acc, dim, m, rho, st_colour, st_unit, st_grad, st_valid, st_depth, thr,
                              cos_t, sin_t, wetting, corrected, w0):
     """interface_normal with the moment sums. Corrected: n and g multiplied by M^-1 (a gradient exact
     for linear fields, so its integral across the band is the colour's jump, 1, instead of the kernel
@@ -179,7 +220,7 @@ def interface_normal_moments(a, acc, dim, m, rho, colour, phase, st_unit, st_gra
     va = m[a] / rho[a]
     shep = acc[17] + va * w0
     if st_valid[a] and shep > 0.0:
-        st_depth[a] = ((acc[16] + va * w0 * colour[phase[a]]) / shep - 0.5) / s
+        st_depth[a] = ((acc[16] + va * w0 * st_colour[a]) / shep - 0.5) / s
 
 
 @njit(inline="always")
@@ -529,7 +570,13 @@ class SurfaceTension(Physics):
         return [Field("st_unit", components="dim", doc="unit interface normal, into the liquid"),
                 Field("st_grad", components="dim", doc="colour gradient weighted toward the heavy phase [1/m]"),
                 Field("st_valid", dtype="int8", doc="1: on the interface (|n| h > normal_threshold)"),
-                Field("st_kappa", doc="interface curvature [1/m]")] + (
+                Field("st_kappa", doc="interface curvature [1/m]"),
+                Field("st_colour", doc="colour seen by the interface terms: the phase's, or its neighbours' for "
+                                       "an inclusion")] + (
+                [Field("st_inclusion", dtype="int8", doc="1: fewer than inclusion_size of its phase in its kernel "
+                                                         "(at the last evaluation)"),
+                 Field("st_around", doc="mean colour of an inclusion's other-phase neighbours")]
+                if self.config.inclusion_size else []) + (
                 [Field("st_depth", doc="depth below the smoothed colour's 1/2 level along the normal [m]")]
                 if self._moments() else []) + (
                 [Field("st_spread", doc="below the threshold: sum W V |g| of the interface neighbours [1/m]")]
@@ -547,6 +594,7 @@ class SurfaceTension(Physics):
         sim.shared["contact_angle_deg"] = self.config.contact_angle  # None: no wetting model
         self._zero_net = self.zero_net_force(sim.scene)[0]
         self.shares: list[tuple[float, float]] = []  # (t, carried_share), every SHARE_EVERY steps
+        self.inclusions: list[int] = []  # particles taking their neighbours' colour, every SHARE_EVERY steps
         self.steps = 0
 
     def pair_terms(self, scene):
@@ -562,9 +610,18 @@ class SurfaceTension(Physics):
             pair = colour_gradient_walls if wetting else colour_gradient
             finish, sums, writes = interface_normal, 10, ("st_unit", "st_grad", "st_valid")
             args = ("colour", "heavy", "thr", "cos_t", "sin_t", "wetting")
+        if self.config.inclusion_size:
+            colour_terms = [PairTerm("resolved_colour", "fluid", finish=resolved_colour, writes=("st_colour",),
+                                     args=("colour",), hook="prepare"),
+                            PairTerm("inclusions", "fluid-fluid", pair=own_phase_count, sums=3,
+                                     finish=inclusion_flag, writes=("st_inclusion", "st_around"),
+                                     args=("colour", "inclusion"))]
+        else:
+            colour_terms = [PairTerm("resolved_colour", "fluid", finish=phase_colour, writes=("st_colour",),
+                                     args=("colour",), hook="prepare")]
         normals = PairTerm("normals", "fluid-any" if wetting else "fluid-fluid", pair=pair, sums=sums,
                            finish=finish, writes=writes, args=args)
-        terms = [normals, PairTerm("curvature", "fluid-fluid", pair=divergence_sums, sums=18,
+        terms = colour_terms + [normals, PairTerm("curvature", "fluid-fluid", pair=divergence_sums, sums=18,
                                    finish=curvature_of_half_level if self.config.curvature_at_interface else curvature,
                                    only=on_interface, writes=("st_kappa",))]
         if scene.axisymmetric and self.config.hoop_curvature:
@@ -615,17 +672,25 @@ class SurfaceTension(Physics):
         if self.steps % SHARE_EVERY == 0:
             P = sim.particles
             self.shares.append((sim.t, carried_share(P["m"], P["rho"], P["mobile"], P["st_grad"], P["st_kappa"])))
+            fluid = P["mobile"] == 1
+            self.inclusions.append(int(np.count_nonzero(P["st_colour"][fluid] != self.colour[P["phase"][fluid]])))
         self.steps += 1
 
     def diagnostics(self, sim):
         """`surface_force_share`: the carried share averaged over the run's second half (reference 1,
-        informational: the curvature's own error can offset it; docs/interface.md "Pairing")."""
+        informational: the curvature's own error can offset it; docs/interface.md "Pairing").
+        `surface_inclusions_max`: the most particles taking their neighbours' colour in one sample."""
         if not self.shares:
             return {}
         t, share = np.array(self.shares).T
         value = float(np.nanmean(share[t >= 0.5 * t[-1]]))
-        return {"surface_force_share": {"value": value, "reference": 1.0, "error": abs(1.0 - value),
-                                        "tolerance": float("nan")}}
+        nan = float("nan")
+        out = {"surface_force_share": {"value": value, "reference": 1.0, "error": abs(1.0 - value),
+                                       "tolerance": nan}}
+        if self.inclusions:
+            out["surface_inclusions_max"] = {"value": float(max(self.inclusions)), "reference": nan,
+                                             "error": nan, "tolerance": nan}
+        return out
 
     def pair_args(self, sim):
         return {"colour": self.colour, "heavy": self.config.weighting in ("heavy", "liquid"),
@@ -634,7 +699,7 @@ class SurfaceTension(Physics):
                 "wetting": self.config.contact_angle is not None, "sigma": self.sigma,
                 "corrected": self.config.gradient_correction,
                 "w0": w_self(sim.kernel, sim.dim, sim.h),
-                "r_axis": self.config.axis_blend * sim.h}
+                "r_axis": self.config.axis_blend * sim.h, "inclusion": float(self.config.inclusion_size)}
 
     def dt_limit(self, sim):
         return self.dt
