@@ -367,8 +367,9 @@ def carry_inclusions(cands, offsets, idx, x, length, periodic, kind, h, m, rho, 
     density of the other-phase fluid around it takes that fluid's velocity
     u~ = sum m_b W u_b / sum m_b W, and hands the momentum m_a (u_a - u~) to it in proportion to
     m_b W_ab: the total is conserved to round-off. All targets are found before any velocity
-    changes, so the result does not depend on the order of the candidates. Returns the number
-    of particles carried."""
+    changes, so the result does not depend on the order of the candidates. The kinetic energy
+    the exchange removes (of the order of m_a |u_a - u~|^2 / 2, m_a a gas particle's mass) is not
+    given to heat. Returns the number of particles carried."""
     dim = u.shape[1]
     target = np.zeros((cands.size, dim))
     norm = np.zeros(cands.size)
@@ -405,7 +406,7 @@ def carry_inclusions(cands, offsets, idx, x, length, periodic, kind, h, m, rho, 
             wk = _kernel(x, a, b, length, periodic, kind, h)
             if wk <= 0.0:
                 continue
-            share = m[a] * wk / norm[j]  # m_a W_ab / sum m_c W: times (u_a - u~) is m_b du_b / m_b
+            share = m[a] * wk / norm[j]  # du_b = m_a W_ab (u_a - u~) / sum_c m_c W_ac: sum_b m_b du_b = m_a (u_a - u~)
             for d in range(dim):
                 u[b, d] += share * (u[a, d] - target[j, d])
         for d in range(dim):
