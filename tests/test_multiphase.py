@@ -343,11 +343,12 @@ def test_zero_net_force_is_refused_in_axisymmetric_runs_at_check(case_raw):
         case_from(raw)
 
 
-def liquid_with_gas(gas_sites: list[tuple[int, int]], bubble_radius: float = 0.0, momentum_carry: int = 0,
+def liquid_with_gas(gas_sites: list[tuple[int, int]], bubble_radius: float = 0.0, momentum_carry: int = 4,
                     outer: str = "liquid", **surface_tension):
     """A periodic water box 24 dx wide with gas particles at the given lattice sites (and a gas
     bubble of bubble_radius [dx] at the centre), after one evaluation; returns (sim, dx). With
-    outer="gas" the box is air and the inclusions water.""" 
+    outer="gas" the box is air and the inclusions water. (The wrong inputs turn both inclusion rules
+    off together, so that the tests compile two sets of loops, not four.)"""
     from sphkit.simulation import Simulation
 
     dx = 1e-5
@@ -385,7 +386,7 @@ def test_an_enclosed_gas_particle_or_pair_is_not_an_interface():
         sim, dx = liquid_with_gas(sites)
         P = sim.particles
         assert np.abs(P["st_grad"]).max() == 0.0 and np.abs(P["st_kappa"]).max() == 0.0
-        wrong, _ = liquid_with_gas(sites, inclusion_size=0)
+        wrong, _ = liquid_with_gas(sites, inclusion_size=0, momentum_carry=0)
         kdx = np.abs(wrong.particles["st_kappa"]) * dx
         assert kdx.max() > 0.5 and (kdx > 0.5).sum() >= 3
 
@@ -395,7 +396,7 @@ def test_a_resolved_bubble_keeps_its_curvature_with_inclusions_on():
     its particles' colours, so its curvature is bit-for-bit that without it, and reads -1/R on the
     liquid side within 30 % (the corrected divergence at 4 dx per R)."""
     on, dx = liquid_with_gas([], bubble_radius=4.0)
-    off, _ = liquid_with_gas([], bubble_radius=4.0, inclusion_size=0)
+    off, _ = liquid_with_gas([], bubble_radius=4.0, inclusion_size=0, momentum_carry=0)
     assert np.array_equal(on.particles["st_kappa"], off.particles["st_kappa"])
     P = on.particles
     r = np.linalg.norm(P["x"], axis=1)
@@ -416,7 +417,8 @@ def test_an_enclosed_gas_particle_moves_with_its_liquid_and_momentum_is_kept():
     from scipy.spatial import cKDTree
 
     def stepped(carry: int):
-        sim, dx = liquid_with_gas([(-6, -6), (3, 4), (4, 4)], momentum_carry=carry)
+        sim, dx = liquid_with_gas([(-6, -6), (3, 4), (4, 4)], momentum_carry=carry,
+                                  inclusion_size=2 if carry else 0)
         P = sim.particles
         rng = np.random.default_rng(3)
         P["u"][:] = rng.normal(0.0, 0.1, P["u"].shape)
