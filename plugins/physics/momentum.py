@@ -40,7 +40,7 @@ from numba import njit
 from pydantic import Field as F
 
 from sphkit.api import Field, PairTerm, PhaseProperty, Physics, PluginConfig, hookimpl, w_and_f
-from sphkit.operators import component, dot_diff, dot_r
+from sphkit.operators import component, dot_diff, dot_r, separation2
 
 FORMS = {"seed": 0, "monaghan": 1, "tic": 2, "hu_adams": 3, "volume_product": 4}
 #: auto artificial viscosity: the largest cell Reynolds number U h / nu_total left undamped
@@ -349,15 +349,12 @@ def store_own_count(a, acc, carry_n):
 
 
 @njit(inline="always")
-def _kernel(x, a, b, length, periodic, kind, h):
-    """W_ab at the current positions (minimum image on periodic axes); the list's own geometry is
-    that of the last evaluation."""
-    s = 0.0
-    for d in range(x.shape[1]):
-        r = x[a, d] - x[b, d]
-        if periodic[d]:
-            r -= length[d] * np.round(r / length[d])
-        s += r * r
+def _around_weight(a, b, x, length, periodic, kind, h, phase, mobile):
+    """W_ab for a fluid neighbour b of another phase than a, at the current positions (the list's
+    own geometry is that of the last evaluation); 0 for the rest."""
+    if mobile[b] != 1 or phase[b] == phase[a]:
+        return 0.0
+    s = separation2(x, a, b, length, periodic)
     return w_and_f(np.sqrt(s), kind, x.shape[1], h)[0] if s < 4.0 * h * h else 0.0
 
 
@@ -379,9 +376,7 @@ def carry_inclusions(cands, offsets, idx, x, length, periodic, kind, h, m, rho, 
         sr = 0.0
         for k in range(offsets[a], offsets[a + 1]):
             b = idx[k]
-            if mobile[b] != 1 or phase[b] == phase[a]:
-                continue
-            wk = _kernel(x, a, b, length, periodic, kind, h)
+            wk = _around_weight(a, b, x, length, periodic, kind, h, phase, mobile)
             if wk <= 0.0:
                 continue
             mw = m[b] * wk
@@ -401,9 +396,7 @@ def carry_inclusions(cands, offsets, idx, x, length, periodic, kind, h, m, rho, 
         carried += 1
         for k in range(offsets[a], offsets[a + 1]):
             b = idx[k]
-            if mobile[b] != 1 or phase[b] == phase[a]:
-                continue
-            wk = _kernel(x, a, b, length, periodic, kind, h)
+            wk = _around_weight(a, b, x, length, periodic, kind, h, phase, mobile)
             if wk <= 0.0:
                 continue
             share = m[a] * wk / norm[j]  # du_b = m_a W_ab (u_a - u~) / sum_c m_c W_ac: sum_b m_b du_b = m_a (u_a - u~)
@@ -485,6 +478,9 @@ class Momentum(Physics):
         self.nu_max = self._nu_max(sim.scene.phases)
         self.form = FORMS[self.resolved_form(sim.scene)]
         self.carrying = self.carries(sim.scene)
+        g = sim.nbrs.grid
+        self.length = np.ascontiguousarray((g.hi - g.lo)[:sim.dim])
+        self.periodic = np.ascontiguousarray(g.periodic[:sim.dim])
         self.carried_max, self.carried_steps = 0, 0
         self.p_interface = (self.interface_pressure(sim.scene)[0]
                             if self.form in (FORMS["hu_adams"], FORMS["volume_product"]) else 0.0)
@@ -603,10 +599,8 @@ class Momentum(Physics):
         if cands.size:
             sim.nbrs.update(P["x"])  # the pairs at the end-of-step positions (a check when they are)
             nb = sim.nbrs
-            g = nb.grid
-            n = carry_inclusions(cands, nb.offsets, nb.idx, P["x"], np.ascontiguousarray((g.hi - g.lo)[:sim.dim]),
-                                 np.ascontiguousarray(g.periodic[:sim.dim]), sim.kernel, sim.h, P["m"], P["rho"],
-                                 P["phase"], P["mobile"], P["u"])
+            n = carry_inclusions(cands, nb.offsets, nb.idx, P["x"], self.length, self.periodic, sim.kernel, sim.h,
+                                 P["m"], P["rho"], P["phase"], P["mobile"], P["u"])
         self.carried_max = max(self.carried_max, n)
         self.carried_steps += n
 

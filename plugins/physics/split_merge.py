@@ -36,6 +36,7 @@ from pydantic import model_validator
 
 from sphkit.api import MIRROR, PhaseProperty, Physics, PluginConfig, hookimpl
 from sphkit.kernels import SUPPORT_RADIUS
+from sphkit.operators import separation2
 
 
 class SplitMergeConfig(PluginConfig):
@@ -89,18 +90,6 @@ def ratio_range(m, phase, mobile, m_r, lo, hi):
 
 
 @njit(cache=True)
-def _sep2(x, a, b, length, periodic):
-    """|x_a - x_b|^2 by minimum image."""
-    s = 0.0
-    for d in range(x.shape[1]):
-        r = x[a, d] - x[b, d]
-        if periodic[d]:
-            r -= length[d] * np.round(r / length[d])
-        s += r * r
-    return s
-
-
-@njit(cache=True)
 def pair_merges(order, flag, m, x, phase, mobile, ident, offsets, idx, length, periodic,
                 r_max, m_cap, pairs):
     """Lightest candidates first: each takes its nearest free same-phase mobile neighbour
@@ -118,7 +107,7 @@ def pair_merges(order, flag, m, x, phase, mobile, ident, offsets, idx, length, p
             if (b == a or taken[b] or flag[b] == 1 or mobile[b] != 1 or phase[b] != phase[a]
                     or m[a] + m[b] > m_cap[phase[a]]):
                 continue
-            r2 = _sep2(x, a, b, length, periodic)
+            r2 = separation2(x, a, b, length, periodic)
             if r2 < best_r2 or (r2 == best_r2 and best >= 0 and ident[b] < ident[best]):
                 best, best_r2 = b, r2
         if best >= 0:

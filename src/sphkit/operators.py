@@ -16,6 +16,7 @@ conserved to round-off.
 """
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
 ARITHMETIC = 0
@@ -72,6 +73,18 @@ def dot_r(g, rx, ry, rz, dim):
 def component(v, a, d, dim):
     """v[a, d], or 0 for d >= dim (pair terms return x, y, z in every dimension)."""
     return v[a, d] if d < dim else 0.0
+
+
+@njit(inline="always")
+def separation2(x, a, b, length, periodic):
+    """|x_a - x_b|^2 by minimum image on the periodic axes (length: the period per axis)."""
+    s = 0.0
+    for d in range(x.shape[1]):
+        r = x[a, d] - x[b, d]
+        if periodic[d]:
+            r -= length[d] * np.round(r / length[d])
+        s += r * r
+    return s
 
 
 @njit(cache=True)
