@@ -63,8 +63,8 @@ def test_stefan_with_coolprop_water(tmp_path):
     assert res.metrics["Y_s"]["value"] == pytest.approx(0.01449, rel=5e-3)
 
 
-def test_ethanol_evaporates_on_coolprop_without_a_data_file(case_raw, tmp_path):
-    """Ethanol has no file in materials/: CoolProp gives its properties and saturation curve."""
+def ethanol_tube(case_raw) -> dict:
+    """The Stefan tube with ethanol from CoolProp, 20 per H, to 0.75 H^2/D."""
     raw = case_raw("stefan.yaml")
     raw["materials"] = {"liquid": {"fluid": "ethanol", "backend": "coolprop"},
                         "gas": {"fluid": "air", "backend": "coolprop"}}
@@ -73,15 +73,29 @@ def test_ethanol_evaporates_on_coolprop_without_a_data_file(case_raw, tmp_path):
     raw["time"]["t_end"] = 0.25                # 0.75 H^2 / D: the transient is below 0.1 %
     raw["resolution"]["nx"] = 35
     raw["output"]["pictures"] = 0
-    res = run_raw(raw, tmp_path / "ethanol")
+    return raw
+
+
+def test_ethanol_evaporates_on_coolprop_without_a_data_file(case_raw, tmp_path):
+    """Ethanol has no file in materials/: CoolProp gives its properties and saturation curve.
+    Its Stefan flow is 6x water's, and the outlet lets it out: the tube's gas stays at rho_0
+    (measured 1.0037 rho_0; with the buffer at rho_0 and the volume m/rho_0, the wrong input,
+    the buffer pushed back as hard as the tube's excess pressure pushed out and the gas compressed
+    by the vapour's whole mass, 1.060 rho_0 at 0.25 s, 1.10 at 0.33 s: docs/evaporation.md)."""
+    res = run_raw(ethanol_tube(case_raw), tmp_path / "ethanol")
     mats = res.sim.case.resolved_materials
     p_sat, _ = mats["liquid"].saturation.at(293.15)
     expected = vapour_mass_fraction(p_sat[0], 101325.0, mats["liquid"].properties["M"], mats["gas"].properties["M"])
     assert res.metrics["Y_s"]["value"] == pytest.approx(expected, rel=1e-6)
     assert 0.085 < expected < 0.095             # p_sat(20 C) = 5.8 kPa
-    # 20 per H; measured 3.1 / 1.05 / 1.8 % at 20 / 40 / 80 per H (B = 0.093, a Stefan flow
-    # 6x water's)
-    assert res.metrics["stefan_flux"]["error"] < 0.08
+    # 20 per H; measured 0.47 % (0.86 / 0.46 % at 40 / 80 per H to 0.33 s; B = 0.093)
+    assert res.metrics["stefan_flux"]["error"] < 0.02
+    assert abs(res.metrics["gas_density_ratio"]["value"] - 1.0) < 0.015
+    assert res.metrics["outflow_particles"]["value"] >= 1
+    raw = ethanol_tube(case_raw)
+    raw["physics"]["open_boundary"]["outlet_volume"] = "rho0"
+    wrong = run_raw(raw, tmp_path / "rho0")
+    assert wrong.metrics["gas_density_ratio"]["value"] > 1.03
 
 
 def evaporating_pair_1d(T: float, latent: bool, n: int = 60) -> dict:

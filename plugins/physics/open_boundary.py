@@ -8,10 +8,12 @@
   ``mirrored`` (default): a held particle carries 2 value - (Shepard average of the free
   particles around it), so the value holds on the region's surface, not on its first particles'
   centres (a dx/2 offset: measured in the Stefan tube, 0.8 % of the flux at 80 per H).
-* ``outlet``: the region is a pressure outlet (a buffer): after every step its particles carry
-  their phase's rho_0 (so the background pressure p_r: the ambient the flow leaves into) and
-  the velocity of the free fluid next to them (its Shepard average: zero gradient), and they
-  leave the domain through its sides. Without it a gas at p_r > 0 drains through an open side
+* ``outlet``: the region is a pressure outlet (a buffer): its particles carry the background
+  pressure p_r (the ambient the flow leaves into) and the velocity of the free fluid next to
+  them (its Shepard average: zero gradient), and they leave the domain through its sides. The
+  buffer's first layer takes the free fluid's density too (`outlet_volume: free`), so that its
+  volume m/rho in the pressure term is the free fluid's and the free fluid feels p - p_r only;
+  the deeper buffer, which no free particle reaches, carries rho_0. Without it a gas at p_r > 0 drains through an open side
   at once, and at p_r = 0 it separates from a liquid (both measured); mass scaled to rho_0 in
   place instead pumps (a one-way sink) or crowds particles until they blow up (two-way).
 * ``outflow``: fluid particles that leave the domain across a non-periodic side are removed
@@ -23,6 +25,8 @@ sphere); the axis r = 0 is not an outflow side (no particle crosses it); the hel
 the mirror particles when they are refreshed from their originals.
 """
 from __future__ import annotations
+
+from typing import Literal
 
 import numpy as np
 from numba import njit
@@ -41,6 +45,12 @@ class OpenBoundaryConfig(PluginConfig):
     outlet: bool = F(False, description="the region is a pressure outlet: rho = rho_0 (p = p_r) and the velocity "
                                          "of the fluid next to it; its particles leave through the domain's sides")
     outflow: bool = F(True, description="remove fluid particles that leave the domain across a non-periodic side")
+    outlet_volume: Literal["free", "rho0"] = F(
+        "free", description="outlet: the density, and so the volume m/rho in the pressure term, of the buffer "
+                            "particles next to the free fluid: free, the free fluid's (its Shepard average, zero "
+                            "gradient as the velocity); rho0, their phase's rho_0 (until December 22: a buffer "
+                            "whose volume exceeds the space it fills pushes back, and the Stefan tube's gas "
+                            "compressed by the vapour's whole mass, docs/evaporation.md). p is p_r either way")
 
 
 @njit(cache=True)
@@ -185,6 +195,12 @@ class OpenBoundary(Physics):
             inside = self._region(sim)
             k = P["phase"][inside]
             P["rho"][inside] = sim.phases["rho0"][k]
+            if self.config.outlet_volume == "free":  # the first layer: the only one the free fluid reaches
+                nb = sim.nbrs
+                avg = np.empty(P.n)
+                free_average(nb.offsets, nb.idx, nb.w, inside, P["mobile"], P["rho"], avg)
+                near = inside & np.isfinite(avg)
+                P["rho"][near] = avg[near]
             P["p"][inside] = sim.phases["p_r"][k]
         self._hold(sim, mirrored=self.config.mirrored)
 

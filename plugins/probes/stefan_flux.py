@@ -8,7 +8,10 @@ liquid mass sampled every step (a linear fit over `window` of the run's end, so 
 particle or step decides it). H runs from the liquid surface (midway between the last liquid
 and the first gas particle, measured) to the tube's mouth `mouth`, where the gas is held at
 Y_H (physics.open_boundary). Y_s and Y_H are the mean Y of the liquid's particles and of the
-gas particles above the mouth.
+gas particles above the mouth. The reference takes rho_g as the tube's mean gas density;
+`gas_density_ratio` (that over rho_0) says how far the run's gas is from the posed problem's
+(an outlet that does not let the Stefan flow out compresses it: 10 % in the ethanol tube before
+the buffer took its arrangement's volume, docs/evaporation.md).
 The approach to steady state is compared with the diffusion transient (no Stefan flow) of the
 tube's start: from Y = Y_s (1 - x/H)^2 (`initial: parabolic`, the case's: saturated at the
 interface, so the flux starts finite at twice its steady value),
@@ -93,12 +96,14 @@ class StefanFlux(Physics):
             sel &= P["x"][:, self.config.axis] > self.config.mouth
         return float(np.mean(P[field][sel]))
 
-    def reference(self, sim, H: float) -> float:
-        c = self.config
+    def tube_gas_density(self, sim) -> float:
+        """The mean density of the gas in the tube (below the mouth)."""
         P = sim.particles
-        x = P["x"][:, c.axis]
-        tube = (P["phase"] == self.k["gas"]) & (P["mobile"] == 1) & (x < c.mouth)
-        rho_g = float(np.mean(P["rho"][tube]))  # the gas's density in the tube (it rises in a closed tube)
+        tube = (P["phase"] == self.k["gas"]) & (P["mobile"] == 1) & (P["x"][:, self.config.axis] < self.config.mouth)
+        return float(np.mean(P["rho"][tube]))
+
+    def reference(self, sim, H: float) -> float:
+        rho_g = self.tube_gas_density(sim)  # it rises in a closed tube
         Y_s, Y_H = self._mean(sim, "liquid", "Y_s"), self._mean(sim, "held", "Y")
         return rho_g * self.D / H * np.log((1.0 - Y_H) / (1.0 - Y_s))
 
@@ -124,11 +129,13 @@ class StefanFlux(Physics):
         H = float(np.mean(top[sel] - bottom[sel]))
         self._ref = ref = float(self.reference(sim, H))
         err = abs(flux - ref) / ref
+        ratio = self.tube_gas_density(sim) / float(sim.phases["rho0"][self.k["gas"]])
         return {
             "stefan_flux": {"value": flux, "reference": ref, "error": err, "tolerance": self.config.tolerance},
             "tube_height": {"value": H, "reference": float(top[0] - bottom[0]),
                             "error": abs(H - (top[0] - bottom[0])) / (top[0] - bottom[0]), "tolerance": None},
             "Y_s": {"value": self._mean(sim, "liquid", "Y_s"), "reference": None, "error": None, "tolerance": None},
+            "gas_density_ratio": {"value": ratio, "reference": 1.0, "error": abs(ratio - 1.0), "tolerance": None},
         }
 
 
