@@ -40,6 +40,11 @@ bodies:
   - {name: drop, shape: circle, center: [0.0, 0.0], radius: 5.0e-5, phase: liquid, temperature: 360.0,
      velocity: [0.0, 0.0]}
 physics:
+  # the reference is a drop at the centre of its held circle, and nothing holds it there (no
+  # surface tension, no viscous coupling across the evaporating interface): its drift off the
+  # centre, 30-80 um by 17.5 ms, made it evaporate faster and hid the rate's deficit. The anchor
+  # holds its centre of mass, as the fibre of a suspended drop does (docs/evaporation_static_drop.md, section 7)
+  anchor: {phase: liquid}
   phase_change: {latent_heat: false}
   open_boundary: {where: "x**2 + y**2 > rL**2", hold: {Y: 0.0}, outlet: true}
   surface_tension: {enabled: false}
