@@ -8,7 +8,10 @@ cases' own) into benchmarks/work/impact/<case>_<per-d>/ (--reuse keeps finished 
 writes docs/impact_results.md (one row per run: the classifier's outcome against the seed's,
 the numbers it was decided from, beta_max, the liquid's compression and tension over the
 snapshots, wall time, particle-steps per second, where the time went) and the gallery
-(benchmarks/impact_gallery.py) into docs/impact/.
+(benchmarks/impact_gallery.py) into docs/impact/. A case run at two or more resolutions also
+gets a resolution study: beta_max at each against the finest, the observed order and the
+extrapolated limit from the three finest, and docs/impact/<case>_convergence.png (beta against
+t U/D at each resolution; beta_max against 1/N).
 """
 from __future__ import annotations
 
@@ -20,6 +23,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from scipy.optimize import brentq
 
 import sphkit
 
@@ -89,6 +93,82 @@ def table(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def observed_order(per_d: list[int], values: list[float]) -> tuple[float, float]:
+    """(order p, limit) of v(N) = v_inf + C N^-p through the three finest resolutions; nan, nan
+    where the two differences change sign or the order falls outside 0.05-8 (no monotone
+    convergence to fit)."""
+    (n1, v1), (n2, v2), (n3, v3) = sorted(zip(per_d, values))[-3:]
+    if (v1 - v2) * (v2 - v3) <= 0.0:
+        return float("nan"), float("nan")
+    ratio = (v1 - v2) / (v2 - v3)
+
+    def gap(p: float) -> float:
+        return (n1 ** -p - n2 ** -p) / (n2 ** -p - n3 ** -p) - ratio
+
+    if gap(0.05) * gap(8.0) > 0.0:
+        return float("nan"), float("nan")
+    p = brentq(gap, 0.05, 8.0)
+    c = (v2 - v3) / (n2 ** -p - n3 ** -p)
+    return p, v3 - c * n3 ** -p
+
+
+def convergence(rows: list[dict]) -> str:
+    """beta_max of each case run at two or more resolutions, against the finest, and the
+    observed order from the three finest (docs/impact_results.md's second table)."""
+    out = []
+    by_case: dict[str, list[dict]] = {}
+    for r in rows:
+        if r["m"].get("beta_max") is not None:
+            by_case.setdefault(r["case"], []).append(r)
+    for case, rs in by_case.items():
+        if len(rs) < 2:
+            continue
+        rs = sorted(rs, key=lambda r: r["per_d"])
+        finest = rs[-1]["m"]["beta_max"]
+        out += [f"### {case}: β_max against resolution\n",
+                "| per D | run to t U/D | outcome | β_max (t U/D) | against the finest | wall s |", "|---|---|---|---|---|---|"]
+        for r in rs:
+            b = r["m"]["beta_max"]
+            out.append(f"| {r['per_d']} | {fmt(r['t_end'], '.2g')} ({r['status']}) | {r['outcome']} | "
+                       f"{b:.3f} ({fmt(r['m'].get('t_beta_max'))}) | {100 * (b / finest - 1):+.1f} % | {fmt(r['wall_s'], '.0f')} |")
+        if len(rs) >= 3:
+            p, lim = observed_order([r["per_d"] for r in rs], [r["m"]["beta_max"] for r in rs])
+            out.append(f"\nObserved order from the three finest: {p:.2f}, extrapolated β_max {lim:.3f} "
+                       f"({100 * (finest / lim - 1):+.1f} % of the finest from it)\n" if np.isfinite(p) else
+                       "\nThe three finest do not converge monotonically: no order.\n")
+        else:
+            out.append("")
+        convergence_plot(case, rs)
+    return "\n".join(out)
+
+
+def convergence_plot(case: str, rs: list[dict]) -> None:
+    """beta against t U/D at each resolution, beta_max against 1/N: docs/impact/<case>_convergence.png."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.8))
+    for r in rs:
+        run = sphkit.open_run(r["dir"])
+        s = run.series("impact_spreading")
+        tu = np.asarray(s["t"]) * r["m"]["impact_speed"] / D
+        a.plot(tu, s["spreading_factor"], label=f"{r['per_d']} per D")
+    a.set_xlabel("t U/D"); a.set_ylabel("spreading factor β"); a.legend(frameon=False); a.grid(alpha=0.3)
+    n = np.array([r["per_d"] for r in rs], float)
+    bm = np.array([r["m"]["beta_max"] for r in rs])
+    b.plot(1.0 / n, bm, "o-")
+    for ni, bi in zip(n, bm):
+        b.annotate(f"{int(ni)}", (1.0 / ni, bi), textcoords="offset points", xytext=(4, 4))
+    b.set_xlim(0.0, 1.1 / n.min()); b.set_xlabel("dx / D (1 / particles per D)"); b.set_ylabel("β_max")
+    b.grid(alpha=0.3)
+    fig.suptitle(f"{case}: resolution study")
+    fig.tight_layout()
+    (DOCS / "impact").mkdir(exist_ok=True)
+    fig.savefig(DOCS / "impact" / f"{case}_convergence.png", dpi=110)
+    plt.close(fig)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cases", nargs="+", default=list(SEED))
@@ -113,7 +193,7 @@ def main() -> None:
             "compression), p99: the 99th percentile over its particles at the worst sample, max: its single "
             "worst particle; liquid p<0: the largest share of it below zero absolute pressure. Marked *: "
             "sampled by the probe every 20 steps; otherwise over the run's 21 snapshots, which can miss "
-            "the impact's peak (it lasts about D/c_l).\n\n" + table(rows) + "\n")
+            "the impact's peak (it lasts about D/c_l).\n\n" + table(rows) + "\n\n" + convergence(rows) + "\n")
     (DOCS / "impact_results.md").write_text(text)
     print(text)
     if not args.no_gallery:

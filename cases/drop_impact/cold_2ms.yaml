@@ -4,13 +4,16 @@
 # Domain 6 D wide and 3 D tall: the spread film stays 2 D from its periodic image's
 # edge and a rebound has 2 D above the drop (the impact_outcome probe reports the
 # liquid's closest approach to the lid and to the periodic edges, domain_margin, in D).
-# t_end = 3 D/U. 16 particles per D; --set resolution.dx=1.5625e-6 for 32.
+# t_end = 3 D/U. 24 particles per D, the cheapest resolution whose beta_max is within 3 % of the
+# finest run (32 per D: 2.242; 24: 2.262, +0.9 %; 16: +6 to +10 %; 12: +11.5 %; docs/impact.md,
+# 'beta_max with the carry at four resolutions'; 50 min on one thread on a 2-core machine);
+# --set resolution.dx=3.125e-6 for 16 per D (10 min), 1.5625e-6 for 32.
 name: drop_impact_cold_2ms
 description: iso-octane drop, 2 m/s, wall at 50 C (seed outcome deposition)
 dimension: 2
 parameters: {D: 5e-05, U: 2.0}
 domain: {lo: [-0.00015, 0.0], hi: [0.00015, 0.00015], periodic: [true, false]}
-resolution: {dx: 3.125e-06, h_over_dx: 1.3, kernel: cubic_spline}
+resolution: {dx: 2.0833333e-06, h_over_dx: 1.3, kernel: cubic_spline}
 materials: {pair: iso-octane/air}
 # The liquid's sound speed is 20 U and both phases share a background pressure just above the
 # water hammer rho_l c_l U (1.5e4 U^2 Pa), so the liquid never goes into tension; the gas keeps
