@@ -110,15 +110,18 @@ def stefan_section(reuse: bool) -> tuple[list[str], dict]:
 
 def static_section(reuse: bool) -> tuple[list[str], dict]:
     lines = ["## Static drop (`cases/static_drop.yaml`, n-heptane in nitrogen, 2D, isothermal 360 K)", "",
-             "| per r_0 | status | within 3 % of the law until | (r_s/r_0)^2 error while > 0.5 | time to 0.5: error | steps | wall [s] |",
-             "|---|---|---|---|---|---|---|"]
+             "| per r_0 | status | within 3 % of the law at rho_0 until | (r_s/r_0)^2 error while > 0.5: against the law at rho_0 / at the simulated rho_g | gas rho/rho_0 | time to 0.5: error | steps | wall [s] |",
+             "|---|---|---|---|---|---|---|---|"]
     curves = {}
     for n, per in STATIC:
         s = run("static_drop.yaml", WORK / f"static_nx{n}", (f"resolution.nx={n}",), reuse)
         m = s.get("metrics", {})
         r2 = m.get("r2_error", {})
         tu = m.get("t_until_error", {})
-        lines.append(f"| {per:.0f} | {s['status']} | {within_law(WORK / f'static_nx{n}')} | {100 * r2.get('error', float('nan')):.1f} % | "
+        r0 = m.get("r2_error_rho0", {})
+        lines.append(f"| {per:.0f} | {s['status']} | {within_law(WORK / f'static_nx{n}')} | "
+                     f"{100 * r0.get('error', float('nan')):.1f} / {100 * r2.get('error', float('nan')):.1f} % | "
+                     f"{m.get('gas_density_ratio', {}).get('value', float('nan')):.3f} | "
                      f"{100 * tu.get('error', float('nan')):.1f} % | {s.get('steps', '')} | {s.get('wall_s', float('nan')):.0f} |")
         h5 = WORK / f"static_nx{n}" / "result.h5"
         if h5.exists():
@@ -127,7 +130,7 @@ def static_section(reuse: bool) -> tuple[list[str], dict]:
                     g = fh["series/static_drop"]
                     curves[per] = {k: g[k][()] for k in g}
     lines += ["", "Each backend that has n-heptane, 6 per r_0 (its own Y_s, rho_g and reference K):", "",
-              "| backend | Y_s | K [m^2/s] | within 3 % of the law until | (r_s/r_0)^2 error | time to 0.5 | wall [s] |",
+              "| backend | Y_s | K [m^2/s] | within 3 % of the law at rho_0 until | (r_s/r_0)^2 error: at rho_0 / at the simulated rho_g | time to 0.5 | wall [s] |",
               "|---|---|---|---|---|---|---|"]
     times = {}
     for name, sets in BACKENDS.items():
@@ -141,7 +144,8 @@ def static_section(reuse: bool) -> tuple[list[str], dict]:
         tu = m.get("t_until_error", {})
         times[name] = tu.get("value")
         lines.append(f"| {name} | {m.get('Y_s', {}).get('value', float('nan')):.4f} | "
-                     f"{m['evaporation_constant_K']['value']:.4g} | {within_law(out)} | {100 * m['r2_error']['error']:.1f} % | "
+                     f"{m['evaporation_constant_K']['value']:.4g} | {within_law(out)} | "
+                     f"{100 * m.get('r2_error_rho0', {}).get('error', float('nan')):.1f} / {100 * m['r2_error']['error']:.1f} % | "
                      f"{tu.get('value', float('nan')) * 1e3:.2f} ms ({100 * tu.get('error', float('nan')):.1f} %) | {s['wall_s']:.0f} |")
     vals = [v for v in times.values() if v]
     if len(vals) > 1:

@@ -9,14 +9,12 @@
 # and the Stefan flow u = D C r/|r|^2. No surface tension (a drop at rest keeps its shape; the
 # law has none). Splitting and merging keep particle masses in bounds (on by default here).
 # 6 particles per r_0 (1296 particles, ~5 min on 2 cores); --set resolution.nx=48 for 8.
-# Status (docs/evaporation_static_drop.md, sections 4-5; the vapour's recoil on, the default):
-# within 3 % of the law to 10.5 / 12.2 / 17.5 / 17.3 ms (where the law reaches 0.5) at 6 / 8 / 10 / 12
-# per r_0 (nx 36 / 48 / 60 / 72), largest error 6.2 / 5.0 / 2.6 / 2.5 % before (r_s/r_0)^2 = 0.5,
-# falling with resolution to 12 ms (3.7 / 2.9 / 2.5 / 2.2 %; the finer runs' last ms bent by the drift);
-# a gap of about 1.3 dx opens between the evaporating liquid and its gas (the bias), and the
-# drop still drifts off-centre late in the run (32-81 um by 17.5 ms). Those errors are against the
-# probe's law with the simulated gas's density (0.91-0.92 rho_0); against the law at rho_0
-# (r2_error_rho0) both leave 3 % at 5.5 ms, largest 13.9 / 13.2 % at 6 / 8 per r_0 (docs/evaporation_static_drop.md, section 6).
+# Status (docs/evaporation_static_drop.md, section 7; anchored at the centre, the outlet's
+# buffer at the free gas's density, both since December 22): the largest error of (r_s/r_0)^2
+# before the law at rho_0 reaches 0.5 is 9.5 / 7.5 % at 6 / 8 per r_0 (r2_error_rho0; within 3 %
+# until 8.0 / 7.8 ms), 6.5 / 5.1 % against the probe's law with the simulated gas density
+# (0.961 / 0.970 rho_0): the 3 % goal is not met. Left: a gap of about 1.3 dx between the
+# evaporating liquid and its gas (section 5) and the gas's 3-4 % deficit (section 6).
 # Other backends: --set materials.backend=coolprop (or cantera) --set parameters.Ys=0.8946
 name: static_drop
 description: n-heptane drop evaporating in nitrogen (2D, isothermal 360 K) against the quasi-steady law

@@ -19,7 +19,7 @@ def stefan(tmp_path_factory):
 
 
 def test_stefan_steady_flux_within_one_percent(stefan):
-    """Water into air at 20 C, 40 particles per H: measured 0.83 % (1.77 % at 20, 0.25 % at 80)."""
+    """Water into air at 20 C, 40 particles per H: measured 0.81 % (1.99 % at 20, 0.10 % at 80)."""
     m = stefan.metrics
     assert m["stefan_flux"]["error"] < 0.01
     assert m["Y_s"]["value"] == pytest.approx(0.01652, rel=1e-3)  # Clausius-Clapeyron at 293.15 K
@@ -56,7 +56,7 @@ def test_stefan_probe_tells_the_interface_offset(tmp_path):
 
 
 def test_stefan_with_coolprop_water(tmp_path):
-    """20 per H: measured 1.50 % (1.06 / 0.67 % at 40 / 80: benchmarks/evaporation.py)."""
+    """20 per H: measured 1.72 % (0.84 / 0.43 % at 40 / 80: benchmarks/evaporation.py)."""
     res = run_case_file("stefan.yaml", tmp_path / "cp", "resolution.nx=35", "materials.backend=coolprop",
                         "parameters.Y_s0=0.01449")
     assert res.metrics["stefan_flux"]["error"] < 0.025
@@ -88,7 +88,7 @@ def test_ethanol_evaporates_on_coolprop_without_a_data_file(case_raw, tmp_path):
     expected = vapour_mass_fraction(p_sat[0], 101325.0, mats["liquid"].properties["M"], mats["gas"].properties["M"])
     assert res.metrics["Y_s"]["value"] == pytest.approx(expected, rel=1e-6)
     assert 0.085 < expected < 0.095             # p_sat(20 C) = 5.8 kPa
-    # 20 per H; measured 0.47 % (0.86 / 0.46 % at 40 / 80 per H to 0.33 s; B = 0.093)
+    # 20 per H; measured 0.47 % (0.86 / 0.43 % at 40 / 80 per H to 0.33 s; B = 0.093)
     assert res.metrics["stefan_flux"]["error"] < 0.02
     assert abs(res.metrics["gas_density_ratio"]["value"] - 1.0) < 0.015
     assert res.metrics["outflow_particles"]["value"] >= 1

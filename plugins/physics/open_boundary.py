@@ -13,9 +13,10 @@
   them (its Shepard average: zero gradient), and they leave the domain through its sides. The
   buffer's first layer takes the free fluid's density too (`outlet_volume: free`), so that its
   volume m/rho in the pressure term is the free fluid's and the free fluid feels p - p_r only;
-  the deeper buffer, which no free particle reaches, carries rho_0. Without it a gas at p_r > 0 drains through an open side
-  at once, and at p_r = 0 it separates from a liquid (both measured); mass scaled to rho_0 in
-  place instead pumps (a one-way sink) or crowds particles until they blow up (two-way).
+  the deeper buffer, which no free particle reaches, carries rho_0. Without an outlet a gas at
+  p_r > 0 drains through an open side at once, and at p_r = 0 it separates from a liquid (both
+  measured); mass scaled to rho_0 in place instead pumps (a one-way sink) or crowds particles
+  until they blow up (two-way).
 * ``outflow``: fluid particles that leave the domain across a non-periodic side are removed
   (the Stefan flow and an evaporating drop's vapour push gas out of the domain). The mass they
   carry is counted, so mass accounting stays exact: summary metric ``outflow_mass``.
@@ -42,8 +43,8 @@ class OpenBoundaryConfig(PluginConfig):
     hold: dict[str, float] = F(default_factory=dict, description="field -> value held in the region")
     mirrored: bool = F(True, description="held values on the region's surface: a held particle carries 2 value - "
                                          "(average of the free neighbours), as the heat plugin's walls do")
-    outlet: bool = F(False, description="the region is a pressure outlet: rho = rho_0 (p = p_r) and the velocity "
-                                         "of the fluid next to it; its particles leave through the domain's sides")
+    outlet: bool = F(False, description="the region is a pressure outlet: p = p_r and the velocity of the fluid "
+                                         "next to it; its particles leave through the domain's sides")
     outflow: bool = F(True, description="remove fluid particles that leave the domain across a non-periodic side")
     outlet_volume: Literal["free", "rho0"] = F(
         "free", description="outlet: the density, and so the volume m/rho in the pressure term, of the buffer "
