@@ -94,8 +94,9 @@ def test_ethanol_evaporates_on_coolprop_without_a_data_file(case_raw, tmp_path):
     assert res.metrics["outflow_particles"]["value"] >= 1
     raw = ethanol_tube(case_raw)
     raw["physics"]["open_boundary"]["outlet_volume"] = "rho0"
+    raw["time"]["t_end"] = 0.15                # it compresses steadily: 1.030 by 0.15 s, 1.060 by 0.25 (the free buffer: 1.0007)
     wrong = run_raw(raw, tmp_path / "rho0")
-    assert wrong.metrics["gas_density_ratio"]["value"] > 1.03
+    assert wrong.metrics["gas_density_ratio"]["value"] > 1.015
 
 
 def evaporating_pair_1d(T: float, latent: bool, n: int = 60) -> dict:

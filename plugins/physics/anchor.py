@@ -7,7 +7,8 @@ the drop's velocity doubling every 2 ms, 30-80 um off the centre by 17.5 ms, tow
 circle where it then evaporates faster: docs/evaporation_static_drop.md, section 7). After each
 step the anchor removes the phase's mass-weighted mean velocity from its particles: an external
 force on the drop as a whole (its shape, its internal flow and everything else untouched), so
-the phase's momentum is zero and its centre of mass stays where it started. What the anchor had
+the phase's momentum is zero and its centre of mass stays where it started (within 0.1 um at
+every snapshot of the static drop; uneven evaporation could still move it, without velocity). What the anchor had
 to resist is reported: `anchor_acceleration_max`, the largest removed mean velocity over the
 step, and `anchor_impulse`, the momentum removed over the run (per unit length in 2D).
 Axisymmetric runs: only the axial component is removed (a ring's radial mean velocity is its
