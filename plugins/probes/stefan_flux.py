@@ -11,7 +11,7 @@ Y_H (physics.open_boundary). Y_s and Y_H are the mean Y of the liquid's particle
 gas particles above the mouth. The reference takes rho_g as the tube's mean gas density;
 `gas_density_ratio` (that over rho_0) says how far the run's gas is from the posed problem's
 (an outlet that does not let the Stefan flow out compresses it: 10 % in the ethanol tube before
-the buffer took its arrangement's volume, docs/evaporation.md).
+the buffer's first layer took the free gas's density, docs/evaporation.md).
 The approach to steady state is compared with the diffusion transient (no Stefan flow) of the
 tube's start: from Y = Y_s (1 - x/H)^2 (`initial: parabolic`, the case's: saturated at the
 interface, so the flux starts finite at twice its steady value),
