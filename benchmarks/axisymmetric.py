@@ -1,8 +1,11 @@
 """Axisymmetric benchmarks: the drop at rest (Laplace jump 2 sigma / R) at three resolutions and
 without the azimuthal curvature and with the ring pressure force, the mode-2 oscillation at 15 per D
-and with the ring pressure force (15, 20 per D), the drop impact at one (16 per D).
+and with the ring pressure force (15, 20 per D), the drop impact at 8 / 12 / 16 / 24 / 32 per D
+(and at 16 per D with the default pressure form and without the carry of enclosed gas, the
+settings that fail), and the same impact in 3D at 8 and 12 per D.
 
-    python3 benchmarks/axisymmetric.py                  # about 15 minutes on 2 cores
+    python3 benchmarks/axisymmetric.py                  # about 2.5 hours on 2 cores (the 3D and
+                                                        # 32-per-D impacts take 1 h each)
     python3 benchmarks/axisymmetric.py --only rest osc  # some sections; the others from earlier runs
     python3 benchmarks/axisymmetric.py --reuse          # rebuild the tables from finished runs
 
@@ -23,6 +26,9 @@ ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
 WORK = ROOT / "benchmarks" / "work" / "axisymmetric"
 
+#: particles per D and the dx that gives them (D = 50 um), as --set writes them
+IMPACT_DX = [(8, "6.25e-6"), (12, "4.1666667e-6"), (16, "3.125e-6"), (24, "2.0833333e-6"), (32, "1.5625e-6")]
+
 #: section -> [(label, case, per D, overrides)]
 RUNS = {
     "rest": [(f"{n} per D", "drop_at_rest_axisymmetric.yaml", n, (f"resolution.nx={n}",)) for n in (10, 15, 20)]
@@ -36,7 +42,13 @@ RUNS = {
         (f"resolution.nx={n}", "physics.momentum.axisymmetric_pressure=ring")) for n in (15, 20)]
     + [("15 per D, ring pressure force, plain hoop divergence", "drop_oscillation_axisymmetric.yaml", 15,
         ("resolution.nx=15", "physics.momentum.axisymmetric_pressure=ring", "physics.continuity.axis_blend=0"))],
-    "impact": [("16 per D", "drop_impact_axisymmetric.yaml", 16, ())],
+    "impact": [(f"{n} per D", "drop_impact_axisymmetric.yaml", n, (f"resolution.dx={dx}",)) for n, dx in IMPACT_DX]
+    + [("16 per D, planar pressure gradient and blended hoop divergence (the defaults)",
+        "drop_impact_axisymmetric.yaml", 16,
+        ("resolution.dx=3.125e-6", "physics.momentum.axisymmetric_pressure=planar", "physics.continuity.axis_blend=2")),
+       ("16 per D, no carry of enclosed gas", "drop_impact_axisymmetric.yaml", 16,
+        ("resolution.dx=3.125e-6", "physics.momentum.carry_inclusions=0"))],
+    "impact3d": [(f"{n} per D, 3D", "drop_impact_3d.yaml", n, (f"resolution.dx={dx}",)) for n, dx in IMPACT_DX[:2]],
 }
 
 
@@ -89,8 +101,9 @@ def osc_table(runs: list[tuple[str, dict]]) -> list[str]:
     return lines
 
 
-def impact_table(runs: list[tuple[str, dict]]) -> list[str]:
-    lines = ["### Drop impact (`cases/drop_impact_axisymmetric.yaml`, iso-octane/air, D = 50 um, 2 m/s)", "",
+def impact_table(runs: list[tuple[str, dict]], case: str = "drop_impact_axisymmetric.yaml",
+                 where: str = "axisymmetric") -> list[str]:
+    lines = [f"### Drop impact (`cases/{case}`, {where}, iso-octane/air, D = 50 um, 2 m/s)", "",
              "| resolution | status | beta_max = 2 r_max/D | Pasandideh-Fard | error | Clanet 0.9 We^1/4 | error "
              "| t(beta_max) [D/U] | We | Re | detached (max) | particles | steps | wall [s] |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -104,6 +117,19 @@ def impact_table(runs: list[tuple[str, dict]]) -> list[str]:
     return lines
 
 
+def earlier_tables(generated: str) -> dict[str, list[str]]:
+    """The page's generated tables by their heading line, so that a section whose runs are not
+    on this machine keeps its measured table instead of a row of nan."""
+    blocks: dict[str, list[str]] = {}
+    current: list[str] | None = None
+    for line in generated.splitlines():
+        if line.startswith("### "):
+            current = blocks.setdefault(line, [line])
+        elif current is not None:
+            current.append(line)
+    return {k: "\n".join(v).rstrip().splitlines() for k, v in blocks.items()}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--reuse", action="store_true", help="only rebuild from finished runs")
@@ -111,7 +137,8 @@ def main() -> None:
     ap.add_argument("--jobs", type=int, default=2, help="runs at a time (one thread each)")
     args = ap.parse_args()
     WORK.mkdir(parents=True, exist_ok=True)
-    tables = {"rest": rest_table, "osc": osc_table, "impact": impact_table}
+    tables = {"rest": rest_table, "osc": osc_table, "impact": impact_table,
+              "impact3d": lambda runs: impact_table(runs, "drop_impact_3d.yaml", "3D, periodic in x and y")}
     text = ["<!-- written by benchmarks/axisymmetric.py: do not edit by hand -->", "",
             "## Measured (benchmarks/axisymmetric.py; one thread, a machine shared with other runs)", ""]
     jobs = []
@@ -122,13 +149,18 @@ def main() -> None:
             jobs.append((section, label, name, case, sets, reuse))
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:  # each run is its own process
         results = list(pool.map(lambda j: run(*j[2:]), jobs))
+    page = DOCS / "axisymmetric.md"
+    earlier = page.read_text().split("\n---\n", 1) if page.exists() else ["# Axisymmetric runs\n"]
+    kept = earlier_tables(earlier[1] if len(earlier) > 1 else "")
     for section in RUNS:
         done = [(j[1], res) for j, res in zip(jobs, results) if j[0] == section]
         for label, res in done:
             print(f"{section} {label}: {res['status']}", flush=True)
-        text += tables[section](done) + [""]
-    page = DOCS / "axisymmetric.md"
-    hand = page.read_text().split("\n---\n")[0] if page.exists() else "# Axisymmetric runs\n"
+        table = tables[section](done)
+        if all(res["status"] == "missing" for _, res in done) and table[0] in kept:
+            table = kept[table[0]]  # none of its runs here: the page's table stays
+        text += table + [""]
+    hand = earlier[0]
     page.write_text(hand.rstrip() + "\n\n---\n\n" + "\n".join(text[1:]) + "\n")
     print("\n".join(text))
 

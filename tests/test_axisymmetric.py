@@ -289,3 +289,23 @@ def test_the_sphere_law_tends_to_the_d2_law_and_has_the_finite_domain_rate():
     eps = 1e-6
     slope = (law_s(np.array([eps]), 2.5, sphere_lhs)[0] - 1.0) / eps
     assert slope == pytest.approx(-1.0 / (1.0 - 1.0 / 2.5), rel=1e-4)
+
+
+def test_the_axisymmetric_impact_spreads_as_clanets_drop(tmp_path):
+    """The main job's impact as a sphere (cases/drop_impact_axisymmetric.yaml) at 8 per D to
+    1.2 D/U: it completes with the drop in one piece and nothing in the floor, and its beta_max
+    is within 10 % of Clanet's 0.9 We^(1/4) = 1.48 (measured 1.465 at 0.85 D/U; 1.354 / 1.357 at
+    16 / 24 per D, docs/axisymmetric.md). The wrong input: the default pressure form (the planar gradient
+    with the blended hoop divergence) goes unstable at this scene's background pressure (at
+    6 us, gas on the axis above the drop)."""
+    res = run_case_file("drop_impact_axisymmetric.yaml", tmp_path / "ring", "resolution.dx=6.25e-6",
+                        "time.t_end=3.0e-5", "output.snapshots=1")
+    m, P = res.metrics, res.sim.particles
+    assert res.summary["status"] == "completed"
+    assert m["beta_max_clanet"]["error"] < 0.10
+    assert m["detached_particles_max"]["value"] <= 2
+    assert np.min(P["x"][P["mobile"] == 1, 1]) > 0.0
+    planar = run_case_file("drop_impact_axisymmetric.yaml", tmp_path / "planar", "resolution.dx=6.25e-6",
+                           "time.t_end=3.0e-5", "output.snapshots=1",
+                           "physics.momentum.axisymmetric_pressure=planar", "physics.continuity.axis_blend=2")
+    assert planar.summary["status"] == "unstable"

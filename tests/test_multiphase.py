@@ -314,6 +314,46 @@ def test_impact_spreading_probe_on_a_lattice_film():
     assert probe.detached[-1] == 4
 
 
+def test_impact_spreading_probe_reads_a_3d_film_as_a_disc():
+    """In 3D the spread is the mean over 8 sectors of the film's largest radius about its
+    centre of mass: a lattice disc 3 D across and D/4 thick reads beta 3 (within the
+    lattice's 1.5 dx/D) and wets 3; an elliptic film 3 D by 1.5 D reads its mean diameter,
+    well under the 3 that its one farthest particle would give."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from sphkit.kernels import CUBIC_SPLINE
+    from sphkit.neighbors import Grid, NeighborList
+    from sphkit_plugins.probes.impact_spreading import ImpactSpreading, ImpactSpreadingConfig
+
+    D, dx = 5e-5, 2.5e-6
+    g = (np.arange(-40, 40) + 0.5) * dx
+    X, Y, Z = np.meshgrid(g, g, (np.arange(5) + 0.5) * dx, indexing="ij")
+    h = 1.3 * dx
+
+    def film(a, b):
+        inside = (X / a) ** 2 + (Y / b) ** 2 <= 1.0
+        n = int(inside.sum())
+        P = {"x": np.stack([X[inside], Y[inside], Z[inside]], 1), "phase": np.zeros(n, int),
+             "mobile": np.ones(n, np.int8), "m": np.ones(n)}
+        nbrs = NeighborList(3, CUBIC_SPLINE, h, Grid.for_domain([-2 * D, -2 * D, -dx], [2 * D, 2 * D, D],
+                                                              [False, False, False], 2 * h))
+        nbrs.update(P["x"])
+        sim = SimpleNamespace(particles=P, dx=dx, t=0.0, phases=SimpleNamespace(names=["liquid"]),
+                              case=SimpleNamespace(bodies=[]), nbrs=nbrs)
+        probe = ImpactSpreading(ImpactSpreadingConfig(phase="liquid", diameter=D, speed=2.0))
+        probe.setup(sim)
+        return probe
+
+    disc = film(1.5 * D, 1.5 * D)
+    assert disc.beta[-1] == pytest.approx(3.0, abs=1.5 * dx / D)
+    assert disc.contact[-1] == pytest.approx(disc.beta[-1], rel=1e-12)
+    assert disc.height[-1] == pytest.approx(0.25, rel=1e-9)
+    ellipse = film(1.5 * D, 0.75 * D)
+    assert 2.0 < ellipse.beta[-1] < 2.6
+
+
 def test_probe_with_an_unknown_phase_names_the_field(case_raw):
     from sphkit.simulation import Simulation
 

@@ -14,8 +14,13 @@ the end and its largest value over the run).
                                               droplet elsewhere does not count)
 
 In axisymmetric runs (r, z) both are discs, beta = 2 (r_max + dx/2) / D, the apex is
-read on the axis, and beta_max is compared with Pasandideh-Fard et al. (1996) and Clanet et
-al. (2004), beta_max = 0.9 We^(1/4) (`beta_max_clanet`), goal 10 %.
+read on the axis. In 3D (the wall normal along z) the spread is the disc's mean radius:
+r_max of the main piece's particles about its centre of mass, taken in each of 8 sectors of
+45 degrees and averaged, so that one particle does not decide it; beta = 2 (mean r_max + dx/2) / D,
+the wetted width the same over the particles within 1.5 dx of the wall, the apex within 2 dx of
+the vertical through the centre. In both round geometries beta_max is compared with
+Pasandideh-Fard et al. (1996) and Clanet et al. (2004), beta_max = 0.9 We^(1/4)
+(`beta_max_clanet`), goal 10 %.
 
 Metrics: beta_max and the time it is reached, in units of D/U (U the impact speed), the
 largest wetted width contact_beta_max, and the final height. There is no pass/fail reference: the published correlations (Pasandideh-Fard et
@@ -80,6 +85,8 @@ class ImpactSpreading(Physics):
         self.k = self.phase_index(sim, self.config.phase)
         c = self.config
         self.axi = bool(getattr(getattr(sim, "scene", None), "axisymmetric", False))
+        self.solid = sim.particles["x"].shape[1] == 3  # a 3D run: the spread read as a disc about the centre of mass
+        self.round = self.axi or self.solid  # the geometry the correlations are for
         self.D, self.U = drop_scale(sim.case, c.phase, c.diameter, c.speed, who="analysis.impact_spreading")
         self.t, self.beta, self.contact, self.height, self.detached = [], [], [], [], []
         self.calls = 0
@@ -93,12 +100,18 @@ class ImpactSpreading(Physics):
         self.detached.append(int(drop.sum() - body.size))
         x = P["x"][body]
         m = P["m"][body]
-        y = x[:, 1] - c.wall_y
+        y = x[:, -1] - c.wall_y
         self.t.append(sim.t)
-        self.beta.append(self._width(x[:, 0], sim.dx))
-        self.contact.append(self._width(x[y < 1.5 * sim.dx, 0], sim.dx))
-        xc = 0.0 if self.axi else (float(np.average(x[:, 0], weights=m)) if len(m) else 0.0)
-        centre = np.abs(x[:, 0] - xc) < 2.0 * sim.dx
+        if self.solid:
+            lateral = x[:, :2] - (np.average(x[:, :2], axis=0, weights=m) if len(m) else 0.0)
+            self.beta.append(self._disc(lateral, sim.dx))
+            self.contact.append(self._disc(lateral[y < 1.5 * sim.dx], sim.dx))
+            centre = np.hypot(lateral[:, 0], lateral[:, 1]) < 2.0 * sim.dx
+        else:
+            self.beta.append(self._width(x[:, 0], sim.dx))
+            self.contact.append(self._width(x[y < 1.5 * sim.dx, 0], sim.dx))
+            xc = 0.0 if self.axi else (float(np.average(x[:, 0], weights=m)) if len(m) else 0.0)
+            centre = np.abs(x[:, 0] - xc) < 2.0 * sim.dx
         apex = float(y[centre].max()) if centre.any() else -0.5 * sim.dx
         self.height.append((apex + 0.5 * sim.dx) / self.D)
 
@@ -109,6 +122,18 @@ class ImpactSpreading(Physics):
         if self.axi:
             return 2.0 * (float(np.max(xs)) + 0.5 * dx) / self.D
         return (float(np.ptp(xs)) + dx) / self.D
+
+    def _disc(self, lateral: np.ndarray, dx: float, sectors: int = 8) -> float:
+        """Diameter over D of a spread disc in 3D: 2 (mean over the sectors of r_max + dx/2);
+        an empty sector counts as r = 0 (a film that has not reached round yet reads small)."""
+        if lateral.shape[0] == 0:
+            return 0.0
+        r = np.hypot(lateral[:, 0], lateral[:, 1])
+        sector = np.floor((np.arctan2(lateral[:, 1], lateral[:, 0]) + np.pi) / (2.0 * np.pi) * sectors)
+        sector = np.clip(sector.astype(np.int64), 0, sectors - 1)
+        r_max = np.zeros(sectors)
+        np.maximum.at(r_max, sector, r)
+        return 2.0 * (float(r_max.mean()) + 0.5 * dx) / self.D
 
     def after_step(self, sim):
         self.calls += 1
@@ -127,15 +152,15 @@ class ImpactSpreading(Physics):
         i = int(np.argmax(self.beta))
         nan = float("nan")
         out = {}
-        if self.axi:  # the correlations are for axisymmetric drops: errors against them
+        if self.round:  # the correlations are for axisymmetric drops: errors against them
             clanet = 0.9 * we ** 0.25  # Clanet et al. (2004), low-viscosity drops (We Re^-4/5 < 1)
             out["beta_max_clanet"] = {"value": self.beta[i], "reference": clanet,
                                       "error": abs(self.beta[i] - clanet) / clanet, "tolerance": 0.1}
             out["impact_parameter_P"] = {"value": we * re ** -0.8, "reference": 1.0, "error": nan,
                                          "tolerance": nan}
-        error_pf = abs(self.beta[i] - pf) / pf if self.axi else nan
+        error_pf = abs(self.beta[i] - pf) / pf if self.round else nan
         return out | {"beta_max": {"value": self.beta[i], "reference": pf, "error": error_pf,
-                                   "tolerance": 0.1 if self.axi else nan},
+                                   "tolerance": 0.1 if self.round else nan},
                 "t_beta_max": {"value": self.t[i] * U / D, "reference": nan, "error": nan,
                                "tolerance": nan},
                 "contact_beta_max": {"value": max(self.contact), "reference": nan, "error": nan,
