@@ -7,8 +7,11 @@
 # tall under a lid. The spreading probe reads the film as a disc (mean over 8 sectors of its
 # largest radius about the centre of mass) and compares beta_max with the axisymmetric
 # correlations (Pasandideh-Fard 1996; Clanet 2004), which this geometry is the one of.
-# 8 particles per D (7200 particles, ~13 min on one thread); --set resolution.dx=4.1666667e-6
-# for 12 per D (~1 h). Measured: README, 'Axisymmetric runs', and docs/axisymmetric.md.
+# 8 particles per D (7200 particles, 15 min on one thread); --set resolution.dx=4.1666667e-6
+# for 12 per D (23 400 particles, 73 min). Measured (December 22, docs/axisymmetric.md): at 8 per
+# D the drop does not hold together (its liquid scatters into the gas; beta_max 1.936 is no
+# measurement); at 12 per D beta_max 1.715 (Pasandideh-Fard -10.8 %, Clanet +15.7 %, the
+# axisymmetric run at 12 per D +25 %), 100 of 920 liquid particles shed at the rim.
 name: drop_impact_3d
 description: iso-octane drop hitting a wall at 2 m/s (3D, isothermal, density ratio 577)
 dimension: 3
