@@ -18,7 +18,8 @@ read on the axis. In 3D (the wall normal along z) the spread is the disc's mean 
 r_max of the main piece's particles about its centre of mass, taken in each of 8 sectors of
 45 degrees and averaged, so that one particle does not decide it; beta = 2 (mean r_max + dx/2) / D,
 the wetted width the same over the particles within 1.5 dx of the wall, the apex within 2 dx of
-the vertical through the centre. In both round geometries beta_max is compared with
+the vertical through the centre (a film across a periodic edge is not unfolded: the drop must
+sit away from the edges, as in the impact cases). In both round geometries beta_max is compared with
 Pasandideh-Fard et al. (1996) and Clanet et al. (2004), beta_max = 0.9 We^(1/4)
 (`beta_max_clanet`), goal 10 %.
 
