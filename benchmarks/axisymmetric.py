@@ -1,11 +1,12 @@
 """Axisymmetric benchmarks: the drop at rest (Laplace jump 2 sigma / R) at three resolutions and
 without the azimuthal curvature and with the ring pressure force, the mode-2 oscillation at 15 per D
 and with the ring pressure force (15, 20 per D), the drop impact at 8 / 12 / 16 / 24 / 32 per D
-(and at 16 per D with the default pressure form and without the carry of enclosed gas, the
-settings that fail), and the same impact in 3D at 8 and 12 per D.
+(second realisations, time.cfl 0.95 / 0.9, at 16 / 24 / 32 per D; at 16 per D with the default
+pressure form and without the carry of enclosed gas, the settings that fail), and the same
+impact in 3D at 8 and 12 per D.
 
-    python3 benchmarks/axisymmetric.py                  # about 2.5 hours on 2 cores (the 3D and
-                                                        # 32-per-D impacts take 1 h each)
+    python3 benchmarks/axisymmetric.py                  # about 2 hours on 2 cores (the 3D impact
+                                                        # at 12 per D alone 75 min on one thread)
     python3 benchmarks/axisymmetric.py --only rest osc  # some sections; the others from earlier runs
     python3 benchmarks/axisymmetric.py --reuse          # rebuild the tables from finished runs
 
@@ -43,6 +44,9 @@ RUNS = {
     + [("15 per D, ring pressure force, plain hoop divergence", "drop_oscillation_axisymmetric.yaml", 15,
         ("resolution.nx=15", "physics.momentum.axisymmetric_pressure=ring", "physics.continuity.axis_blend=0"))],
     "impact": [(f"{n} per D", "drop_impact_axisymmetric.yaml", n, (f"resolution.dx={dx}",)) for n, dx in IMPACT_DX]
+    + [(f"{n} per D, time.cfl {cfl}", "drop_impact_axisymmetric.yaml", n, (f"resolution.dx={dx}", f"time.cfl={cfl}"))
+       for n, dx, cfl in [(16, "3.125e-6", 0.95), (24, "2.0833333e-6", 0.95), (24, "2.0833333e-6", 0.9),
+                          (32, "1.5625e-6", 0.95)]]
     + [("16 per D, planar pressure gradient and blended hoop divergence (the defaults)",
         "drop_impact_axisymmetric.yaml", 16,
         ("resolution.dx=3.125e-6", "physics.momentum.axisymmetric_pressure=planar", "physics.continuity.axis_blend=2")),

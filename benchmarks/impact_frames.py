@@ -24,8 +24,9 @@ import numpy as np  # noqa: E402
 COLOURS = {"liquid": "tab:blue", "gas": "tab:orange", "wall": "0.55"}
 
 
-def frame(ax, snap, names: list[str], dim, dx: float, D: float, U: float, size: float) -> None:
-    """One snapshot on one axis (size: a marker's area in points², about a particle's)."""
+def frame(ax, snap, names: list[str], drop: str, dim, dx: float, D: float, U: float, size: float) -> None:
+    """One snapshot on one axis (size: a marker's area in points², about a particle's; drop: the
+    drop's phase, drawn faintly behind a 3D slab)."""
     x = snap["x"][:] * 1e6
     phase, mobile = snap["phase"][:], snap["mobile"][:] == 1
     if dim == "axisymmetric":
@@ -36,9 +37,10 @@ def frame(ax, snap, names: list[str], dim, dx: float, D: float, U: float, size: 
     else:
         vertical = 2
         shown = np.abs(x[:, 1]) < 0.5 * dx * 1e6
-        liquid_all = mobile & (phase == names.index("liquid"))
-        ax.scatter(x[liquid_all, 0], x[liquid_all, vertical], s=0.4 * size, c=COLOURS["liquid"], alpha=0.12,
-                   linewidths=0)
+        if drop in names:
+            behind = mobile & (phase == names.index(drop))
+            ax.scatter(x[behind, 0], x[behind, vertical], s=0.4 * size, c=COLOURS.get(drop, "C0"), alpha=0.12,
+                       linewidths=0)
     ax.scatter(x[shown & ~mobile, 0], x[shown & ~mobile, vertical], s=size, c=COLOURS["wall"], linewidths=0)
     for k, name in enumerate(names):
         sel = shown & mobile & (phase == k)
@@ -54,6 +56,7 @@ def main() -> None:
     ap.add_argument("--frames", type=int, nargs="+", default=[1, 3, 4, 10], help="snapshot numbers")
     ap.add_argument("--half-width", type=float, default=60.0, help="µm either side of the axis")
     ap.add_argument("--height", type=float, default=60.0, help="µm above the wall")
+    ap.add_argument("--phase", default="liquid", help="the drop's phase")
     args = ap.parse_args()
     summary = json.loads((args.run / "summary.json").read_text())
     metrics = summary["metrics"]
@@ -67,7 +70,7 @@ def main() -> None:
         width_pt = 3.0 * 72.0  # each panel's width in points, about
         size = (0.75 * dx * 1e6 / (2.0 * args.half_width) * width_pt) ** 2
         for ax, k in zip(np.atleast_1d(axes), args.frames):
-            frame(ax, snaps[keys[min(k, len(keys) - 1)]], names, dim, dx, D, U, size)
+            frame(ax, snaps[keys[min(k, len(keys) - 1)]], names, args.phase, dim, dx, D, U, size)
             ax.set_xlim(-args.half_width, args.half_width)
             ax.set_ylim(-5.0, args.height)
             ax.set_aspect("equal")
