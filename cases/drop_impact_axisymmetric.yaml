@@ -10,9 +10,10 @@
 # continuity integrated, and the ring pressure force with the plain hoop divergence it is
 # conjugate to (momentum.axisymmetric_pressure: ring, continuity.axis_blend: 0). Measured
 # (December 22, docs/axisymmetric.md 'Results in short'): with these the run completes 3 D/U at
-# 8 / 12 / 16 / 24 / 32 per D, beta_max 1.466 / 1.372 / 1.354 / 1.357 / 1.447, but a second
-# realisation (time.cfl 0.95) reads 1.436 at 16 and 1.266 at 24 per D, where liquid is pulled
-# up the axis into a column: not converged, not robust. With the planar pressure gradient
+# 8 / 12 / 16 / 24 / 32 per D, beta_max 1.466 / 1.372 / 1.354 / 1.357 / 1.447, but realisations
+# that differ only in time.cfl (0.95 / 0.9) read 1.436 at 16, 1.266 / 1.237 at 24 (in the first
+# liquid is pulled up the axis into a column) and 1.379 at 32 per D: not converged, not robust.
+# With the planar pressure gradient
 # and the blended hoop divergence (the defaults) it goes unstable within 6 us (gas on the axis
 # above the drop's top pole at 100 m/s); without the carry of enclosed gas
 # (momentum.carry_inclusions: 0) 16 per D goes unstable at 5.5 us. The ring form's known cost:

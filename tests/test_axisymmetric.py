@@ -295,7 +295,7 @@ def test_the_axisymmetric_impact_spreads_as_clanets_drop(tmp_path):
     """The main job's impact as a sphere (cases/drop_impact_axisymmetric.yaml) at 8 per D to
     1.2 D/U: it completes with the drop in one piece and nothing in the floor, and its beta_max
     is within 10 % of Clanet's 0.9 We^(1/4) = 1.48 (measured 1.465 at 0.85 D/U; 1.354 / 1.357 at
-    16 / 24 per D, and 1.266 in a second realisation at 24 per D whose drop is pulled up the axis:
+    16 / 24 per D, and 1.266 / 1.237 in two more realisations at 24 per D, one pulled up the axis:
     docs/axisymmetric.md; this is a check that the scene runs and spreads, not a convergence). The wrong input: the default pressure form (the planar gradient
     with the blended hoop divergence) goes unstable at this scene's background pressure (at
     6 us, gas on the axis above the drop)."""
