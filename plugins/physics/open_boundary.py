@@ -151,16 +151,22 @@ class OpenBoundary(Physics):
             return
         P = sim.particles
         inside = self._region(sim)
-        nb = sim.nbrs
         for name, value in self.config.hold.items():
             if mirrored:
-                avg = np.empty(P.n)
-                free_average(nb.offsets, nb.idx, nb.w, inside, P["mobile"], P[name], avg)
-                near = inside & np.isfinite(avg)
+                avg, near = self._free_average(sim, inside, name)
                 P[name][inside & ~near] = value
                 P[name][near] = 2.0 * value - avg[near]
             else:
                 P[name][inside] = value
+
+    @staticmethod
+    def _free_average(sim, inside: np.ndarray, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """The Shepard average of field `name` over the free (not held) fluid around each region
+        particle, and which region particles have free neighbours (the region's first layer)."""
+        P, nb = sim.particles, sim.nbrs
+        avg = np.empty(P.n)
+        free_average(nb.offsets, nb.idx, nb.w, inside, P["mobile"], P[name], avg)
+        return avg, inside & np.isfinite(avg)
 
     def _outlet(self, sim) -> None:
         """Buffer particles: rho_0 of their phase, and the velocity of the free fluid carried
@@ -197,10 +203,7 @@ class OpenBoundary(Physics):
             k = P["phase"][inside]
             P["rho"][inside] = sim.phases["rho0"][k]
             if self.config.outlet_volume == "free":  # the first layer: the only one the free fluid reaches
-                nb = sim.nbrs
-                avg = np.empty(P.n)
-                free_average(nb.offsets, nb.idx, nb.w, inside, P["mobile"], P["rho"], avg)
-                near = inside & np.isfinite(avg)
+                avg, near = self._free_average(sim, inside, "rho")
                 P["rho"][near] = avg[near]
             P["p"][inside] = sim.phases["p_r"][k]
         self._hold(sim, mirrored=self.config.mirrored)
